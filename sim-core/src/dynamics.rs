@@ -1,0 +1,576 @@
+//! Equations of motion of the coupled body–rotor system (see docs/MODEL.md).
+//!
+//! Generalised speeds: body velocity V and rates ω (in shaft axes S, a
+//! constant rotation of body axes), rotor speed Ω (free-wheel mode only),
+//! and per blade the flap and lag rates β̇, ζ̇. Kane's equations
+//! Σ_k m_k v_k^j·a_k = Σ_k v_k^j·F_k hold for every speed j. Because every
+//! blade point lies on the span line r = h + s ê, the sums over points reduce
+//! to the mass moments m, S1, S2, and the mass matrix has an arrow shape:
+//! a dense core (body and Ω) coupled to a diagonal 2×2 block per blade.
+//! The blade blocks are eliminated first (Schur complement), leaving a 6×6
+//! (or 7×7) symmetric positive-definite solve.
+
+use crate::atmosphere;
+use crate::controls::{Stick, Swashplate};
+use crate::fuselage::AeroLoads;
+use crate::inflow::{InflowInputs, InflowModel};
+use crate::interference::FlowState;
+use crate::params::{Drivetrain, Params};
+use crate::section::section_load;
+use crate::state::*;
+use crate::tail_rotor::TailRotorLoads;
+use crate::vec3::{Mat3, Vec3};
+
+/// Whether the body moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyMode {
+    /// Six-degree-of-freedom flight.
+    Free,
+    /// Hub held: body velocity and rates stay as they are and do not
+    /// accelerate (isolated-rotor and hub-fixed tests).
+    Clamped,
+}
+
+const NC: usize = 7;
+
+/// Everything one evaluation computes, for output and checks.
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// Total stick (trim + pilot), clamped to the stops, inches.
+    pub stick: Stick,
+    pub swashplate: Swashplate,
+    pub rho: f64,
+    pub sound_speed: f64,
+    /// Body-axis accelerations du/dt, dv/dt, dw/dt (ft/s²) and dp/dt,
+    /// dq/dt, dr/dt (rad/s²).
+    pub body_accel: Vec3,
+    pub body_ang_accel: Vec3,
+    pub fuselage: AeroLoads,
+    pub htail: AeroLoads,
+    pub vtail: AeroLoads,
+    pub tail_rotor: TailRotorLoads,
+    /// Force of all blades on the hub (body axes, lb) and moment about the
+    /// hub (body axes, ft·lb), inertial and aerodynamic.
+    pub hub_force: Vec3,
+    pub hub_moment: Vec3,
+    /// Aerodynamic thrust along the shaft (lb).
+    pub rotor_thrust: f64,
+    /// Aerodynamic torque about the shaft opposing rotation (ft·lb).
+    pub rotor_aero_torque: f64,
+    /// Torque the drive delivers to the rotor (ft·lb).
+    pub shaft_torque: f64,
+    /// Shaft power (ft·lb/s).
+    pub shaft_power: f64,
+    pub ct: f64,
+    pub mu: f64,
+    pub mu_z: f64,
+    pub lambda_induced: f64,
+    pub lambda_total: f64,
+    pub wake_skew: f64,
+    /// Tip-path-plane coning a0, longitudinal a1s (aft tilt +) and lateral
+    /// b1s (right tilt +) from the tip positions (rad).
+    pub tpp: [f64; 3],
+    /// Tip positions from the cg, body axes (ft).
+    pub tips: [Vec3; MAX_BLADES],
+    pub blade_azimuth: [f64; MAX_BLADES],
+}
+
+#[derive(Clone, Copy, Default)]
+struct BladeEval {
+    k_beta: [f64; NC],
+    k_zeta: [f64; NC],
+    d_beta: f64,
+    d_zeta: f64,
+    r_beta: f64,
+    r_zeta: f64,
+    // For hub loads.
+    e0: Vec3,
+    e1: Vec3,
+    torque_e: f64,
+    h: Vec3,
+    rho_h: Vec3,
+    e_hat: Vec3,
+    n_hat: Vec3,
+    e_z: Vec3,
+}
+
+#[inline]
+fn put3(a: &mut [[f64; NC]; NC], r: usize, c: usize, m: &Mat3) {
+    for i in 0..3 {
+        a[r + i][c] += m.r[i].x;
+        a[r + i][c + 1] += m.r[i].y;
+        a[r + i][c + 2] += m.r[i].z;
+    }
+}
+
+#[inline]
+fn outer(a: Vec3, b: Vec3) -> Mat3 {
+    Mat3::from_rows(b * a.x, b * a.y, b * a.z)
+}
+
+#[inline]
+fn skew(c: Vec3) -> Mat3 {
+    Mat3::from_rows(Vec3::new(0.0, -c.z, c.y), Vec3::new(c.z, 0.0, -c.x), Vec3::new(-c.y, c.x, 0.0))
+}
+
+/// Solve `a x = b` for symmetric positive-definite `a` (leading n×n) in
+/// place by Cholesky. Returns false if `a` is not positive definite.
+fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > 0.0) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        for i in j + 1..n {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    true
+}
+
+/// Time derivative of the state for pilot inputs `pilot` (inches, added to
+/// the trim offsets). Fills `out` when given.
+pub fn evaluate(
+    p: &Params,
+    st: &StateVector,
+    pilot: &Stick,
+    mode: BodyMode,
+    out: Option<&mut Outputs>,
+) -> [f64; N_STATES] {
+    let x = &st.x;
+    let rot = &p.rotor;
+    let nb = rot.blades;
+    let q = st.quat();
+    let c_eb = q.earth_from_body();
+    let v_b = st.vec3(VEL);
+    let w_b = st.vec3(RATE);
+    let altitude = -x[POS + 2];
+    let air = atmosphere::standard(altitude);
+    let wind_b = c_eb.tmul_vec(p.wind_ned);
+    let g_b = if p.physics.gravity { c_eb.tmul_vec(Vec3::Z * p.gravity) } else { Vec3::ZERO };
+    let stick = p.rigging.clamp(p.trim.add(*pilot));
+    let swash = p.rigging.apply(stick);
+    let omega = x[ROTOR_SPEED];
+    let psi = x[AZIMUTH];
+    let lam = st.inflow();
+    let tip_speed = omega * rot.radius;
+
+    // Shaft-axis quantities.
+    let c_sb = &rot.shaft_from_body;
+    let v_s = c_sb.mul_vec(v_b);
+    let w_s = c_sb.mul_vec(w_b);
+    let g_s = c_sb.mul_vec(g_b);
+    let wind_s = c_sb.mul_vec(wind_b);
+    let r_hub = c_sb.mul_vec(rot.hub);
+    let z = Vec3::Z;
+    let big_w = w_s + z * omega;
+    let w_x_oz = w_s.cross(z * omega);
+    let m = rot.mass;
+    let e = rot.hinge_offset;
+    let tip_s = rot.radius - e;
+
+    let mut a = [[0.0; NC]; NC];
+    let mut rc = [0.0; NC];
+    let mut blades = [BladeEval::default(); MAX_BLADES];
+    let mut thrust = 0.0;
+    let mut aero_torque = 0.0;
+    let mut hub_moment_aero = Vec3::ZERO;
+    let (mut eta0, mut eta_c, mut eta_s) = (0.0, 0.0, 0.0);
+    let mut tips = [Vec3::ZERO; MAX_BLADES];
+    let mut azimuths = [0.0; MAX_BLADES];
+    let (lag_c, lag_k) = if p.physics.lag_damper { (rot.lag_damper, rot.lag_spring) } else { (0.0, 0.0) };
+
+    for (i, bl) in blades.iter_mut().enumerate().take(nb) {
+        let psi_i = psi + std::f64::consts::TAU * i as f64 / nb as f64;
+        let (sp, cp) = psi_i.sin_cos();
+        let to_s = |u: f64, v: f64, w: f64| Vec3::new(cp * u - sp * v, sp * u + cp * v, w);
+        let beta = x[blade(i, 0)];
+        let zeta = x[blade(i, 1)];
+        let bd = x[blade(i, 2)];
+        let zd = x[blade(i, 3)];
+        let (sb, cb) = beta.sin_cos();
+        let (sz, cz) = zeta.sin_cos();
+        let e_hat = to_s(cb * cz, cb * sz, sb);
+        let e_z = to_s(-cb * sz, cb * cz, 0.0);
+        let n_hat = to_s(-sb * cz, -sb * sz, cb);
+        let c_hat = to_s(-sz, cz, 0.0);
+        let e_zz = to_s(-cb * cz, -cb * sz, 0.0);
+        let e_zb = to_s(sb * sz, -sb * cz, 0.0);
+        let rho_h = to_s(e, 0.0, 0.0);
+        let h = r_hub + rho_h;
+        let edot = e_z * zd + n_hat * bd;
+        let zr = z.cross(rho_h);
+        let ze = z.cross(e_hat);
+        let v_h = v_s + w_s.cross(h) + zr * omega;
+        let v_e = big_w.cross(e_hat) + edot;
+
+        // Aerodynamics of each strip.
+        let mut f0a = Vec3::ZERO;
+        let mut f1a = Vec3::ZERO;
+        let mut torque_e = 0.0;
+        if p.physics.rotor_aero {
+            let ph = psi_i + rot.swash_phase;
+            let cyclic = -swash.a1s * ph.cos() - swash.b1s * ph.sin();
+            for g in &rot.segments {
+                let v_k = v_h + v_e * g.s;
+                let lam_k = p.inflow.local(&lam, g.r / rot.radius, psi_i);
+                let w = wind_s - v_k - z * (lam_k * tip_speed);
+                let theta = swash.collective + g.twist + cyclic;
+                let s = section_load(
+                    &rot.airfoil,
+                    w.dot(c_hat),
+                    w.dot(n_hat),
+                    theta,
+                    rot.chord,
+                    air.rho,
+                    air.sound_speed,
+                    g.lift_factor,
+                );
+                let f = (c_hat * s.fy + n_hat * s.fz) * g.width;
+                f0a += f;
+                f1a += f * g.s;
+                torque_e += s.mx * g.width;
+            }
+            thrust += f0a.z;
+            let m_hub = rho_h.cross(f0a) + e_hat.cross(f1a) + e_hat * torque_e;
+            aero_torque -= m_hub.z;
+            hub_moment_aero += m_hub;
+        }
+
+        // Velocity-product accelerations at the hinge (b0) and per unit span (b1).
+        let b0 = w_s.cross(v_s) + w_s.cross(w_s.cross(r_hub)) + w_x_oz.cross(rho_h) + big_w.cross(big_w.cross(rho_h));
+        let b1 = w_x_oz.cross(e_hat)
+            + big_w.cross(big_w.cross(e_hat))
+            + big_w.cross(edot) * 2.0
+            + e_zz * (zd * zd)
+            + e_zb * (2.0 * zd * bd)
+            - e_hat * (bd * bd);
+        let e0 = f0a + g_s * m.mass - (b0 * m.mass + b1 * m.s1);
+        let e1 = f1a + g_s * m.s1 - (b0 * m.s1 + b1 * m.s2);
+
+        // Right-hand sides.
+        let rv = e0;
+        let rw = h.cross(e0) + e_hat.cross(e1) + e_hat * torque_e;
+        let ro = zr.dot(e0) + ze.dot(e1) + e_hat.z * torque_e;
+        for k in 0..3 {
+            rc[k] += rv.to_array()[k];
+            rc[3 + k] += rw.to_array()[k];
+        }
+        rc[6] += ro;
+        bl.r_beta = n_hat.dot(e1) - rot.flap_spring * beta;
+        bl.r_zeta = e_z.dot(e1) + e_hat.z * torque_e - lag_c * zd - lag_k * zeta;
+
+        // Mass matrix: core block.
+        let c1 = h * m.mass + e_hat * m.s1;
+        let mvw = skew(c1);
+        let hh = h.dot(h);
+        let he = h.dot(e_hat);
+        let j = Mat3::from_rows(
+            Vec3::new(m.mass * hh + 2.0 * m.s1 * he + m.s2, 0.0, 0.0),
+            Vec3::new(0.0, m.mass * hh + 2.0 * m.s1 * he + m.s2, 0.0),
+            Vec3::new(0.0, 0.0, m.mass * hh + 2.0 * m.s1 * he + m.s2),
+        );
+        let oh = outer(h, h);
+        let he_o = outer(h, e_hat);
+        let ee = outer(e_hat, e_hat);
+        let eh_o = he_o.transpose();
+        let mut jm = j;
+        for r in 0..3 {
+            jm.r[r] -= oh.r[r] * m.mass + (he_o.r[r] + eh_o.r[r]) * m.s1 + ee.r[r] * m.s2;
+        }
+        for k in 0..3 {
+            a[k][k] += m.mass;
+        }
+        // M_Vω = −[c]×, M_ωV = [c]× (its transpose).
+        for r in 0..3 {
+            let row = mvw.r[r];
+            a[r][3] -= row.x;
+            a[r][4] -= row.y;
+            a[r][5] -= row.z;
+            a[3][r] -= row.x;
+            a[4][r] -= row.y;
+            a[5][r] -= row.z;
+        }
+        put3(&mut a, 3, 3, &jm);
+        let m_vo = zr * m.mass + ze * m.s1;
+        let m_wo = h.cross(zr) * m.mass + (h.cross(ze) + e_hat.cross(zr)) * m.s1 + e_hat.cross(ze) * m.s2;
+        let m_oo = m.mass * zr.dot(zr) + 2.0 * m.s1 * zr.dot(ze) + m.s2 * ze.dot(ze);
+        for k in 0..3 {
+            a[k][6] += m_vo.to_array()[k];
+            a[6][k] += m_vo.to_array()[k];
+            a[3 + k][6] += m_wo.to_array()[k];
+            a[6][3 + k] += m_wo.to_array()[k];
+        }
+        a[6][6] += m_oo;
+
+        // Core–blade coupling columns.
+        let kb_v = n_hat * m.s1;
+        let kb_w = h.cross(n_hat) * m.s1 + e_hat.cross(n_hat) * m.s2;
+        let kz_v = e_z * m.s1;
+        let kz_w = h.cross(e_z) * m.s1 + e_hat.cross(e_z) * m.s2;
+        let (kbv, kbw, kzv, kzw) = (kb_v.to_array(), kb_w.to_array(), kz_v.to_array(), kz_w.to_array());
+        bl.k_beta = [kbv[0], kbv[1], kbv[2], kbw[0], kbw[1], kbw[2], m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat)];
+        bl.k_zeta = [kzv[0], kzv[1], kzv[2], kzw[0], kzw[1], kzw[2], m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z)];
+        bl.d_beta = m.s2;
+        bl.d_zeta = m.s2 * cb * cb;
+        *bl = BladeEval { e0, e1, torque_e, h, rho_h, e_hat, n_hat, e_z, ..*bl };
+
+        // Tip position for the tip-path plane.
+        let tip = rho_h + e_hat * tip_s;
+        let radial = (tip.x * tip.x + tip.y * tip.y).sqrt();
+        let eta = tip.z.atan2(radial);
+        let az = tip.y.atan2(tip.x);
+        eta0 += eta;
+        eta_c += eta * az.cos();
+        eta_s += eta * az.sin();
+        tips[i] = c_sb.tmul_vec(r_hub + tip);
+        azimuths[i] = psi_i;
+    }
+    let nbf = nb as f64;
+    let tpp = [eta0 / nbf, -2.0 * eta_c / nbf, -2.0 * eta_s / nbf];
+
+    // Inflow.
+    let v_hub_air = v_s + w_s.cross(r_hub) - wind_s;
+    let hub_alt = altitude - c_eb.mul_vec(rot.hub).z;
+    let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
+    let inflow_in = InflowInputs {
+        ct: thrust / norm,
+        croll: hub_moment_aero.x / (norm * rot.radius),
+        cpitch: hub_moment_aero.y / (norm * rot.radius),
+        mu: (v_hub_air.x * v_hub_air.x + v_hub_air.y * v_hub_air.y).sqrt() / tip_speed,
+        mu_z: v_hub_air.z / tip_speed,
+        height_over_radius: (hub_alt - p.ground_altitude) / rot.radius,
+        omega,
+    };
+    let dlam = p.inflow.derivatives(&lam, &inflow_in);
+    let wake_skew = p.inflow.wake_skew(&lam, &inflow_in);
+
+    // Airframe loads (body axes, about the cg).
+    let mut f_air = Vec3::ZERO;
+    let mut m_air = Vec3::ZERO;
+    let (mut fus, mut ht, mut vt, mut tr) =
+        (AeroLoads::default(), AeroLoads::default(), AeroLoads::default(), TailRotorLoads::default());
+    if p.physics.airframe_aero {
+        let v_rel = v_b - wind_b;
+        let speed = v_rel.norm();
+        let flow = FlowState {
+            alpha: v_rel.z.atan2((v_rel.x * v_rel.x + v_rel.y * v_rel.y).sqrt()),
+            beta: v_rel.y.atan2(v_rel.x),
+            airspeed: speed,
+            wake_skew,
+            a1s: tpp[1],
+            induced_velocity: lam[0] * tip_speed,
+        };
+        let local = |loc: Vec3, tab: &crate::interference::InterferenceTables| {
+            let (dv, qr) = tab.eval(&flow);
+            (v_b + w_b.cross(loc) - wind_b - dv, qr)
+        };
+        let (v, qr) = local(p.fuselage.location, &p.interference.fuselage);
+        fus = p.fuselage.loads(v, air.rho, qr);
+        let (v, qr) = local(p.htail.location, &p.interference.htail);
+        ht = p.htail.loads(v, air.rho, air.sound_speed, qr);
+        let (v, qr) = local(p.vtail.location, &p.interference.vtail);
+        vt = p.vtail.loads(v, air.rho, air.sound_speed, qr);
+        let (v, qr) = local(p.tail_rotor.location, &p.interference.tail_rotor);
+        tr = p.tail_rotor.loads(swash.tail_rotor, v, air.rho * qr);
+        f_air = fus.force + ht.force + vt.force + tr.force;
+        m_air = fus.moment + ht.moment + vt.moment + tr.moment;
+    }
+
+    // Fuselage rigid body at the cg.
+    let i_s = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
+    for k in 0..3 {
+        a[k][k] += p.fuselage_mass;
+    }
+    put3(&mut a, 3, 3, &i_s);
+    let fv = g_s * p.fuselage_mass + c_sb.mul_vec(f_air) - w_s.cross(v_s) * p.fuselage_mass;
+    let fw = c_sb.mul_vec(m_air) - w_s.cross(i_s.mul_vec(w_s));
+    for k in 0..3 {
+        rc[k] += fv.to_array()[k];
+        rc[3 + k] += fw.to_array()[k];
+    }
+    let (nc, engine) = match p.drivetrain {
+        Drivetrain::Governed => (6, 0.0),
+        Drivetrain::FreeWheel { engine_torque } => (7, engine_torque),
+    };
+    rc[6] += engine;
+    let a_full = a;
+
+    // Solve for the core accelerations.
+    let mut core = [0.0; NC];
+    if mode == BodyMode::Free || nc == 7 {
+        let mut s = a;
+        let mut rhs = rc;
+        for bl in blades.iter().take(nb) {
+            for r in 0..NC {
+                let kb = bl.k_beta[r] / bl.d_beta;
+                let kz = bl.k_zeta[r] / bl.d_zeta;
+                rhs[r] -= kb * bl.r_beta + kz * bl.r_zeta;
+                for c in 0..NC {
+                    s[r][c] -= kb * bl.k_beta[c] + kz * bl.k_zeta[c];
+                }
+            }
+        }
+        if mode == BodyMode::Clamped {
+            // Only Ω is free: a 1×1 solve.
+            core[6] = rhs[6] / s[6][6];
+        } else if solve_spd(&mut s, &mut rhs, nc) {
+            core[..nc].copy_from_slice(&rhs[..nc]);
+        } else {
+            core = [f64::NAN; NC];
+        }
+    }
+
+    let mut dx = [0.0; N_STATES];
+    let mut shaft_torque = engine;
+    let mut blade_acc = [(0.0, 0.0); MAX_BLADES];
+    for (i, bl) in blades.iter().enumerate().take(nb) {
+        let dot = |k: &[f64; NC]| k.iter().zip(core.iter()).map(|(a, b)| a * b).sum::<f64>();
+        let bdd = (bl.r_beta - dot(&bl.k_beta)) / bl.d_beta;
+        let zdd = (bl.r_zeta - dot(&bl.k_zeta)) / bl.d_zeta;
+        blade_acc[i] = (bdd, zdd);
+        dx[blade(i, 0)] = x[blade(i, 2)];
+        dx[blade(i, 1)] = x[blade(i, 3)];
+        dx[blade(i, 2)] = bdd;
+        dx[blade(i, 3)] = zdd;
+    }
+    if nc == 6 {
+        // Drive torque that holds Ω constant: (M u̇)_Ω − rhs_Ω.
+        let mut mu_dot = (0..6).map(|k| a_full[6][k] * core[k]).sum::<f64>();
+        for (bl, &(bdd, zdd)) in blades.iter().zip(blade_acc.iter()).take(nb) {
+            mu_dot += bl.k_beta[6] * bdd + bl.k_zeta[6] * zdd;
+        }
+        shaft_torque = mu_dot - rc[6];
+    }
+
+    let vdot_s = Vec3::new(core[0], core[1], core[2]);
+    let wdot_s = Vec3::new(core[3], core[4], core[5]);
+    let vdot_b = c_sb.tmul_vec(vdot_s);
+    let wdot_b = c_sb.tmul_vec(wdot_s);
+    if mode == BodyMode::Free {
+        let pos_dot = c_eb.mul_vec(v_b);
+        let qd = q.derivative(w_b);
+        for k in 0..3 {
+            dx[POS + k] = pos_dot.to_array()[k];
+            dx[VEL + k] = vdot_b.to_array()[k];
+            dx[RATE + k] = wdot_b.to_array()[k];
+        }
+        dx[QUAT] = qd.w;
+        dx[QUAT + 1] = qd.x;
+        dx[QUAT + 2] = qd.y;
+        dx[QUAT + 3] = qd.z;
+    }
+    dx[AZIMUTH] = omega;
+    dx[ROTOR_SPEED] = if nc == 7 { core[6] } else { 0.0 };
+    dx[INFLOW..INFLOW + dlam.len()].copy_from_slice(&dlam);
+    let (f0, f1) = p.yaw_filter.derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
+    dx[YAW_FILTER] = f0;
+    dx[YAW_FILTER + 1] = f1;
+
+    if let Some(o) = out {
+        let omega_dot = if nc == 7 { core[6] } else { 0.0 };
+        let mut hub_f = Vec3::ZERO;
+        let mut hub_m = Vec3::ZERO;
+        for (bl, &(bdd, zdd)) in blades.iter().zip(blade_acc.iter()).take(nb) {
+            let zr = z.cross(bl.rho_h);
+            let ze = z.cross(bl.e_hat);
+            let a_h = vdot_s + wdot_s.cross(bl.h) + zr * omega_dot;
+            let a_e = wdot_s.cross(bl.e_hat) + ze * omega_dot + bl.n_hat * bdd + bl.e_z * zdd;
+            let f0 = bl.e0 - (a_h * m.mass + a_e * m.s1);
+            let f1 = bl.e1 - (a_h * m.s1 + a_e * m.s2);
+            hub_f += f0;
+            hub_m += bl.rho_h.cross(f0) + bl.e_hat.cross(f1) + bl.e_hat * bl.torque_e;
+        }
+        *o = Outputs {
+            stick,
+            swashplate: swash,
+            rho: air.rho,
+            sound_speed: air.sound_speed,
+            body_accel: vdot_b,
+            body_ang_accel: wdot_b,
+            fuselage: fus,
+            htail: ht,
+            vtail: vt,
+            tail_rotor: tr,
+            hub_force: c_sb.tmul_vec(hub_f),
+            hub_moment: c_sb.tmul_vec(hub_m),
+            rotor_thrust: thrust,
+            rotor_aero_torque: aero_torque,
+            shaft_torque,
+            shaft_power: shaft_torque * omega,
+            ct: inflow_in.ct,
+            mu: inflow_in.mu,
+            mu_z: inflow_in.mu_z,
+            lambda_induced: lam[0],
+            lambda_total: lam[0] + inflow_in.mu_z,
+            wake_skew,
+            tpp,
+            tips,
+            blade_azimuth: azimuths,
+        };
+    }
+    dx
+}
+
+/// Kinetic energy (ft·lb) and angular momentum about the earth origin
+/// (earth axes, slug·ft²/s) of body plus blades, for conservation checks.
+pub fn energy_and_momentum(p: &Params, st: &StateVector) -> (f64, Vec3, Vec3) {
+    let x = &st.x;
+    let rot = &p.rotor;
+    let c_eb = st.quat().earth_from_body();
+    let c_sb = &rot.shaft_from_body;
+    let v_s = c_sb.mul_vec(st.vec3(VEL));
+    let w_s = c_sb.mul_vec(st.vec3(RATE));
+    let omega = x[ROTOR_SPEED];
+    let big_w = w_s + Vec3::Z * omega;
+    let r_hub = c_sb.mul_vec(rot.hub);
+    let i_s = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
+    let mf = p.fuselage_mass;
+    let mut ke = 0.5 * mf * v_s.dot(v_s) + 0.5 * w_s.dot(i_s.mul_vec(w_s));
+    let mut lin = v_s * mf;
+    let mut ang = i_s.mul_vec(w_s); // about the cg; fuselage cg is the reference point
+    let m = rot.mass;
+    for i in 0..rot.blades {
+        let psi_i = x[AZIMUTH] + std::f64::consts::TAU * i as f64 / rot.blades as f64;
+        let (sp, cp) = psi_i.sin_cos();
+        let to_s = |u: f64, v: f64, w: f64| Vec3::new(cp * u - sp * v, sp * u + cp * v, w);
+        let (sb, cb) = x[blade(i, 0)].sin_cos();
+        let (sz, cz) = x[blade(i, 1)].sin_cos();
+        let e_hat = to_s(cb * cz, cb * sz, sb);
+        let e_z = to_s(-cb * sz, cb * cz, 0.0);
+        let n_hat = to_s(-sb * cz, -sb * sz, cb);
+        let rho_h = to_s(rot.hinge_offset, 0.0, 0.0);
+        let h = r_hub + rho_h;
+        let v_h = v_s + w_s.cross(h) + Vec3::Z.cross(rho_h) * omega;
+        let v_e = big_w.cross(e_hat) + e_z * x[blade(i, 3)] + n_hat * x[blade(i, 2)];
+        ke += 0.5 * (m.mass * v_h.dot(v_h) + 2.0 * m.s1 * v_h.dot(v_e) + m.s2 * v_e.dot(v_e));
+        lin += v_h * m.mass + v_e * m.s1;
+        ang += h.cross(v_h * m.mass + v_e * m.s1) + e_hat.cross(v_h * m.s1 + v_e * m.s2);
+    }
+    let lin_e = c_eb.mul_vec(c_sb.tmul_vec(lin));
+    let ang_e = c_eb.mul_vec(c_sb.tmul_vec(ang)) + st.vec3(POS).cross(lin_e);
+    (ke, ang_e, lin_e)
+}

@@ -1,0 +1,135 @@
+//! Fuselage aerodynamics (FLIGHTLAB `aero3ds`), from `c_wfaero.exc`.
+//!
+//! Tables give forces and moments divided by dynamic pressure: lift, drag
+//! (ft²) and pitching moment (ft³) against angle of attack; side force (ft²),
+//! rolling and yawing moment (ft³) against sideslip. High-resolution ±25°
+//! tables hand over to ±90° tables (built by the thesis with `odli`).
+//!
+//! Angles: α = atan2(w, √(u²+v²)) ∈ [−90°, 90°] and β = atan2(v, u) ∈
+//! (−180°, 180°], so every flow direction has one (α, β). For |β| > 90° (flow
+//! from behind) the side tables are read at 180° − |β| on the same side:
+//! side force and rolling moment follow the cross-flow v and keep their sign;
+//! the yawing moment, a sin 2β (Munk) term, changes sign.
+
+use crate::table::Table1;
+use crate::vec3::Vec3;
+
+/// One quantity's high- and low-resolution tables and their hand-over angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplitTable {
+    pub switch_rad: f64,
+    pub high: Table1,
+    pub low: Table1,
+}
+
+impl SplitTable {
+    #[inline]
+    pub fn eval(&self, a: f64) -> f64 {
+        if a.abs() <= self.switch_rad {
+            self.high.eval(a)
+        } else {
+            self.low.eval(a)
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct FuselageParams {
+    /// Aerodynamic reference point from the cg, body axes (ft).
+    pub location: Vec3,
+    pub lift: SplitTable,
+    pub drag: SplitTable,
+    pub pitch: SplitTable,
+    pub side: SplitTable,
+    pub roll: SplitTable,
+    pub yaw: SplitTable,
+}
+
+/// Loads on the fuselage, about the cg, body axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroLoads {
+    pub force: Vec3,
+    pub moment: Vec3,
+    pub alpha: f64,
+    pub beta: f64,
+    pub qdyn: f64,
+}
+
+impl FuselageParams {
+    /// Loads for the reference point moving at `v` relative to the air
+    /// (body axes, ft/s) in air of density `rho`, with dynamic-pressure ratio
+    /// `q_ratio` from the interference tables.
+    pub fn loads(&self, v: Vec3, rho: f64, q_ratio: f64) -> AeroLoads {
+        let vv = v.norm();
+        if vv < 1e-6 {
+            return AeroLoads::default();
+        }
+        let alpha = v.z.atan2((v.x * v.x + v.y * v.y).sqrt());
+        let beta = v.y.atan2(v.x);
+        let q = 0.5 * rho * vv * vv * q_ratio;
+        let (b_tab, yaw_sign) = if beta.abs() > std::f64::consts::FRAC_PI_2 {
+            (beta.signum() * std::f64::consts::PI - beta, -1.0)
+        } else {
+            (beta, 1.0)
+        };
+        let lift = q * self.lift.eval(alpha);
+        let drag = q * self.drag.eval(alpha);
+        let side = q * self.side.eval(b_tab);
+        let m = Vec3::new(
+            q * self.roll.eval(b_tab),
+            q * self.pitch.eval(alpha),
+            q * yaw_sign * self.yaw.eval(b_tab),
+        );
+        let vhat = v * (1.0 / vv);
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        let lift_dir = Vec3::new(sa * cb, sa * sb, -ca);
+        let force = lift_dir * lift - vhat * drag + Vec3::Y * side;
+        AeroLoads { force, moment: m + self.location.cross(force), alpha, beta, qdyn: q }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::Breakpoints;
+
+    fn lin(slope: f64, c: f64) -> SplitTable {
+        let x = Breakpoints::linspace(-std::f64::consts::PI, std::f64::consts::PI, 3).unwrap();
+        let y: Vec<f64> = x.values().iter().map(|a| c + slope * a).collect();
+        let t = Table1::new(x, y).unwrap();
+        SplitTable { switch_rad: 0.4, high: t.clone(), low: t }
+    }
+
+    fn fus() -> FuselageParams {
+        FuselageParams {
+            location: Vec3::ZERO,
+            lift: lin(10.0, 0.0),
+            drag: lin(0.0, 20.0),
+            pitch: lin(0.0, 0.0),
+            side: lin(-10.0, 0.0),
+            roll: lin(0.0, 0.0),
+            yaw: lin(-50.0, 0.0),
+        }
+    }
+
+    #[test]
+    fn drag_opposes_motion_and_lift_is_up() {
+        let f = fus();
+        let l = f.loads(Vec3::new(200.0, 0.0, 0.0), 0.002377, 1.0);
+        let q = 0.5 * 0.002377 * 200.0f64.powi(2);
+        assert!((l.force.x + 20.0 * q).abs() < 1e-9);
+        let l2 = f.loads(Vec3::new(200.0, 0.0, 20.0), 0.002377, 1.0);
+        assert!(l2.force.z < l.force.z, "positive α gives upward (−z) lift");
+    }
+
+    #[test]
+    fn sideslip_behind_mirrors_tables() {
+        let f = fus();
+        let ahead = f.loads(Vec3::new(100.0, 20.0, 0.0), 0.002377, 1.0);
+        let behind = f.loads(Vec3::new(-100.0, 20.0, 0.0), 0.002377, 1.0);
+        assert!((ahead.force.y - behind.force.y).abs() < 1e-9);
+        assert!((ahead.moment.z + behind.moment.z).abs() < 1e-9);
+        assert!(behind.beta > 2.9);
+    }
+}

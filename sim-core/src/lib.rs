@@ -1,0 +1,43 @@
+//! # sim-core
+//!
+//! The nonlinear model of Prouty's Sample Helicopter as the 1993 McVaney
+//! thesis built it in FLIGHTLAB: a 6-DOF body coupled in full to a rigid
+//! four-blade rotor with flap and lag hinges, blade-element aerodynamics,
+//! momentum inflow, fuselage and tail tables, a Bailey tail rotor and the
+//! mechanical control system. A pure library: no IO beyond reading its
+//! config, no clocks, no IPC.
+//!
+//! ```no_run
+//! use sim_core::{Model, Stick};
+//! let mut m = Model::from_config("configs/psh.toml").unwrap();
+//! for _ in 0..240 {
+//!     m.step(&Stick::default()).unwrap();
+//! }
+//! println!("pitch {:.2}°", m.euler().1.to_degrees());
+//! ```
+
+pub mod atmosphere;
+pub mod config;
+pub mod controls;
+pub mod dynamics;
+pub mod error;
+pub mod fuselage;
+pub mod inflow;
+pub mod interference;
+pub mod model;
+pub mod params;
+pub mod quantity;
+pub mod rotor;
+pub mod section;
+pub mod stabilizer;
+pub mod state;
+pub mod table;
+pub mod tail_rotor;
+pub mod vec3;
+
+pub use controls::{ControlInputs, Stick};
+pub use dynamics::{BodyMode, Outputs};
+pub use error::{ConfigError, StepError, TableError};
+pub use model::{Model, Snapshot};
+pub use params::{Drivetrain, Params, Physics};
+pub use state::StateVector;

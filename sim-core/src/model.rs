@@ -1,0 +1,250 @@
+//! The model: parameters, state and a fixed-step RK4 integrator.
+//!
+//! `step` is a pure function of (parameters, state, inputs): no clock, no
+//! IO. Freeze, snapshot and restore give the thesis's saveic/restoreic.
+
+use crate::config;
+use crate::controls::Stick;
+use crate::dynamics::{evaluate, BodyMode, Outputs};
+use crate::error::{ConfigError, StepError};
+use crate::params::Params;
+use crate::state::*;
+use crate::vec3::{Quat, Vec3};
+use std::path::Path;
+
+/// Envelope beyond which the state is treated as diverged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    pub max_speed: f64,
+    pub max_rate: f64,
+    pub max_blade_angle: f64,
+    pub max_inflow: f64,
+}
+
+impl Default for Envelope {
+    fn default() -> Self {
+        Envelope { max_speed: 1000.0, max_rate: 10.0, max_blade_angle: 1.2, max_inflow: 1.0 }
+    }
+}
+
+/// A saved copy of the whole state (thesis `saveic`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    state: StateVector,
+    frame: u64,
+    trim: Stick,
+}
+
+/// One helicopter model.
+#[derive(Debug, Clone)]
+pub struct Model {
+    params: Params,
+    state: StateVector,
+    frame: u64,
+    dt: f64,
+    frozen: bool,
+    mode: BodyMode,
+    envelope: Envelope,
+    last_input: Stick,
+}
+
+impl Model {
+    /// Load `configs/*.toml` and start from its initial condition.
+    pub fn from_config(path: impl AsRef<Path>) -> Result<Model, ConfigError> {
+        Ok(Model::new(config::load(path.as_ref())?))
+    }
+
+    pub fn new(params: Params) -> Model {
+        let state = initial_state(&params);
+        let dt = params.dt();
+        Model {
+            params,
+            state,
+            frame: 0,
+            dt,
+            frozen: false,
+            mode: BodyMode::Free,
+            envelope: Envelope::default(),
+            last_input: Stick::default(),
+        }
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// Change parameters (for tests and analysis). The step size follows
+    /// `steps_per_rev`.
+    pub fn params_mut(&mut self) -> &mut Params {
+        &mut self.params
+    }
+    pub fn state(&self) -> &StateVector {
+        &self.state
+    }
+    pub fn set_state(&mut self, s: StateVector) {
+        self.state = s;
+    }
+    pub fn frame(&self) -> u64 {
+        self.frame
+    }
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+    pub fn dt(&self) -> f64 {
+        self.params.dt()
+    }
+    pub fn set_body_mode(&mut self, m: BodyMode) {
+        self.mode = m;
+    }
+    pub fn body_mode(&self) -> BodyMode {
+        self.mode
+    }
+    pub fn set_envelope(&mut self, e: Envelope) {
+        self.envelope = e;
+    }
+    /// Frozen models ignore `step` (time stands still).
+    pub fn set_frozen(&mut self, f: bool) {
+        self.frozen = f;
+    }
+    pub fn is_frozen(&self) -> bool {
+        self.frozen
+    }
+    /// Trim offsets (Xatrm, Xbtrm, Xctrm, Xptrm), kept apart from pilot input.
+    pub fn trim(&self) -> Stick {
+        self.params.trim
+    }
+    pub fn set_trim(&mut self, t: Stick) {
+        self.params.trim = t;
+    }
+    /// The last pilot input accepted by `step`.
+    pub fn last_input(&self) -> Stick {
+        self.last_input
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot { state: self.state, frame: self.frame, trim: self.params.trim }
+    }
+    pub fn restore(&mut self, s: &Snapshot) {
+        self.state = s.state;
+        self.frame = s.frame;
+        self.params.trim = s.trim;
+    }
+
+    /// Advance one fixed step with pilot input `u` (inches added to trim).
+    /// A non-finite input or a diverging state returns an error and leaves
+    /// the state untouched.
+    pub fn step(&mut self, u: &Stick) -> Result<(), StepError> {
+        u.check_finite()?;
+        if self.frozen {
+            return Ok(());
+        }
+        self.dt = self.params.dt();
+        let next = rk4(&self.params, &self.state, u, self.mode, self.dt);
+        let next = StateVector { time: (self.frame + 1) as f64 * self.dt, ..normalise(next) };
+        check_envelope(&self.params, &next, &self.envelope)?;
+        self.state = next;
+        self.frame += 1;
+        self.last_input = *u;
+        Ok(())
+    }
+
+    /// Everything the model computes at the current state for input `u`.
+    pub fn outputs(&self, u: &Stick) -> Outputs {
+        let mut o = Outputs::default();
+        evaluate(&self.params, &self.state, u, self.mode, Some(&mut o));
+        o
+    }
+
+    /// State derivative at the current state (for trim and linearisation).
+    pub fn derivative(&self, u: &Stick) -> [f64; N_STATES] {
+        evaluate(&self.params, &self.state, u, self.mode, None)
+    }
+
+    /// Euler angles roll, pitch, yaw (rad).
+    pub fn euler(&self) -> (f64, f64, f64) {
+        self.state.euler()
+    }
+}
+
+/// One classical fourth-order Runge–Kutta step.
+pub fn rk4(p: &Params, s: &StateVector, u: &Stick, mode: BodyMode, dt: f64) -> StateVector {
+    let k1 = evaluate(p, s, u, mode, None);
+    let mut tmp = *s;
+    let add = |tmp: &mut StateVector, k: &[f64; N_STATES], h: f64| {
+        for i in 0..N_STATES {
+            tmp.x[i] = s.x[i] + h * k[i];
+        }
+    };
+    add(&mut tmp, &k1, 0.5 * dt);
+    let k2 = evaluate(p, &tmp, u, mode, None);
+    add(&mut tmp, &k2, 0.5 * dt);
+    let k3 = evaluate(p, &tmp, u, mode, None);
+    add(&mut tmp, &k3, dt);
+    let k4 = evaluate(p, &tmp, u, mode, None);
+    let mut out = *s;
+    let h6 = dt / 6.0;
+    for i in 0..N_STATES {
+        out.x[i] = s.x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+    out
+}
+
+fn normalise(mut s: StateVector) -> StateVector {
+    let q = s.quat().normalized();
+    s.set_quat(q);
+    let tau = std::f64::consts::TAU;
+    if s.x[AZIMUTH] >= tau {
+        s.x[AZIMUTH] -= tau;
+    }
+    s
+}
+
+fn check_envelope(p: &Params, s: &StateVector, env: &Envelope) -> Result<(), StepError> {
+    let fail = |reason: String| Err(StepError::Diverged { time_s: s.time, reason });
+    if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
+        return fail(format!("state `{}` is not finite", StateVector::name(i)));
+    }
+    let v = s.velocity_body().norm();
+    if v > env.max_speed {
+        return fail(format!("airspeed {v:.0} ft/s exceeds {:.0} ft/s", env.max_speed));
+    }
+    let w = s.rates_body().norm();
+    if w > env.max_rate {
+        return fail(format!("body rate {w:.2} rad/s exceeds {:.2} rad/s", env.max_rate));
+    }
+    for i in 0..p.rotor.blades {
+        for (k, what) in [(0, "flap"), (1, "lag")] {
+            let a = s.x[blade(i, k)];
+            if a.abs() > env.max_blade_angle {
+                return fail(format!(
+                    "blade {} {what} {:.1}° exceeds ±{:.1}°",
+                    i + 1,
+                    a.to_degrees(),
+                    env.max_blade_angle.to_degrees()
+                ));
+            }
+        }
+    }
+    if s.x[INFLOW].abs() > env.max_inflow {
+        return fail(format!("inflow ratio {:.3} exceeds {}", s.x[INFLOW], env.max_inflow));
+    }
+    Ok(())
+}
+
+/// The config's simple level-flight guess: body at the given attitude moving
+/// at the given airspeed along its x axis, blades coned, rotor at speed.
+pub fn initial_state(p: &Params) -> StateVector {
+    let ic = &p.initial;
+    let mut s = StateVector::default();
+    s.set_vec3(POS, Vec3::new(0.0, 0.0, -ic.altitude));
+    s.set_quat(Quat::from_euler(ic.roll, ic.pitch, ic.heading));
+    // Level flight: velocity horizontal in earth axes, seen in body axes.
+    let c_eb = s.quat().earth_from_body();
+    let v_e = Vec3::new(ic.heading.cos(), ic.heading.sin(), 0.0) * ic.airspeed;
+    s.set_vec3(VEL, c_eb.tmul_vec(v_e));
+    s.x[ROTOR_SPEED] = p.rotor.nominal_speed;
+    s.x[INFLOW] = ic.inflow;
+    for i in 0..p.rotor.blades {
+        s.x[blade(i, 0)] = ic.coning;
+    }
+    s
+}
