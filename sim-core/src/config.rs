@@ -251,7 +251,7 @@ struct Inflow {
 #[serde(deny_unknown_fields, tag = "mode", rename_all = "kebab-case")]
 enum DrivetrainCfg {
     Governed,
-    FreeWheel { engine_torque: Q },
+    FreeWheel { engine_torque: Q, inertia: Q },
 }
 
 #[derive(Debug, Deserialize)]
@@ -666,9 +666,10 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     };
     let drivetrain = match &f.drivetrain {
         DrivetrainCfg::Governed => Drivetrain::Governed,
-        DrivetrainCfg::FreeWheel { engine_torque } => {
-            Drivetrain::FreeWheel { engine_torque: r.get(engine_torque, "drivetrain.engine_torque", "ft*lb")? }
-        }
+        DrivetrainCfg::FreeWheel { engine_torque, inertia } => Drivetrain::FreeWheel {
+            engine_torque: r.get(engine_torque, "drivetrain.engine_torque", "ft*lb")?,
+            inertia: r.non_negative(inertia, "drivetrain.inertia", "slug*ft2")?,
+        },
     };
     let steps_per_rev = r.count(&f.integration.steps_per_rev, "integration.steps_per_rev", 4)?;
     let e = &f.environment;

@@ -412,11 +412,23 @@ pub fn evaluate(
         rc[k] += fv.to_array()[k];
         rc[3 + k] += fw.to_array()[k];
     }
-    let (nc, engine) = match p.drivetrain {
-        Drivetrain::Governed => (6, 0.0),
-        Drivetrain::FreeWheel { engine_torque } => (7, engine_torque),
+    let (nc, engine, j_drive) = match p.drivetrain {
+        Drivetrain::Governed => (6, 0.0, 0.0),
+        Drivetrain::FreeWheel { engine_torque, inertia } => (7, engine_torque, inertia),
     };
     rc[6] += engine;
+    if j_drive > 0.0 {
+        // A drivetrain disc spinning at ω_z + Ω about the shaft.
+        let h_d = z * (j_drive * (w_s.z + omega));
+        a[5][5] += j_drive;
+        a[5][6] += j_drive;
+        a[6][5] += j_drive;
+        a[6][6] += j_drive;
+        let gyro = w_s.cross(h_d);
+        rc[3] -= gyro.x;
+        rc[4] -= gyro.y;
+        rc[5] -= gyro.z;
+    }
     let a_full = a;
 
     // Solve for the core accelerations.
@@ -569,6 +581,11 @@ pub fn energy_and_momentum(p: &Params, st: &StateVector) -> (f64, Vec3, Vec3) {
         ke += 0.5 * (m.mass * v_h.dot(v_h) + 2.0 * m.s1 * v_h.dot(v_e) + m.s2 * v_e.dot(v_e));
         lin += v_h * m.mass + v_e * m.s1;
         ang += h.cross(v_h * m.mass + v_e * m.s1) + e_hat.cross(v_h * m.s1 + v_e * m.s2);
+    }
+    if let Drivetrain::FreeWheel { inertia, .. } = p.drivetrain {
+        let spin = w_s.z + omega;
+        ke += 0.5 * inertia * spin * spin;
+        ang += Vec3::Z * (inertia * spin);
     }
     let lin_e = c_eb.mul_vec(c_sb.tmul_vec(lin));
     let ang_e = c_eb.mul_vec(c_sb.tmul_vec(ang)) + st.vec3(POS).cross(lin_e);

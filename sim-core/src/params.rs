@@ -19,7 +19,9 @@ pub enum Drivetrain {
     Governed,
     /// Rotor speed is a degree of freedom driven by `engine_torque` (ft·lb);
     /// with zero torque the rotor free-wheels (used for conservation tests).
-    FreeWheel { engine_torque: f64 },
+    /// `inertia` (slug·ft²) is the drivetrain's polar inertia referred to
+    /// the rotor shaft; without it the collective-lag/shaft mode is stiff.
+    FreeWheel { engine_torque: f64, inertia: f64 },
 }
 
 /// Switches for testing parts of the physics in isolation.

@@ -4,9 +4,13 @@
 //! (lag first, then flap, then feathering, as in the thesis's blade group,
 //! Figure 8). Its mass is a spar point mass plus one point mass per
 //! aerodynamic segment; the segments sweep equal annular areas outboard of
-//! the root cutout (the thesis's `blade_seg_geom`). All point masses lie on
-//! the feathering axis, so feathering moves no mass and the blade's inertia
-//! about its hinges reduces to three moments: m, S1 = Σ m s, S2 = Σ m s².
+//! the root cutout (the thesis's `blade_seg_geom`); each strip's aerodynamic
+//! node and point mass sit at its mid-span, and each mass keeps its strip's
+//! own flap/lag inertia m·w²/12 so that the blade's moments equal those of
+//! the `mpl.exc` distribution exactly (lumping alone would put the lag
+//! frequency 0.6 % high). All masses lie on the feathering axis, so
+//! feathering moves no mass and the blade's inertia about its hinges reduces
+//! to three moments: m, S1 = Σ m s, S2 = Σ (m s² + i).
 
 use crate::section::SectionTables;
 use crate::vec3::{Mat3, Vec3};
@@ -57,8 +61,8 @@ pub struct RotorParams {
     /// right, z up the shaft; includes the forward shaft tilt.
     pub shaft_from_body: Mat3,
     pub segments: Vec<Segment>,
-    /// Every point mass as (s, m), spar first.
-    pub points: Vec<(f64, f64)>,
+    /// Every mass as (s, m, own inertia about its node), spar first.
+    pub points: Vec<(f64, f64, f64)>,
     pub mass: BladeMass,
     pub airfoil: SectionTables,
 }
@@ -80,7 +84,7 @@ pub struct BladeLayout {
 impl BladeLayout {
     /// Segments and point masses (spar at half the spar length, as the
     /// thesis's `spar_LEN = sl/2`).
-    pub fn build(&self) -> (Vec<Segment>, Vec<(f64, f64)>) {
+    pub fn build(&self) -> (Vec<Segment>, Vec<(f64, f64, f64)>) {
         let (r0, rt, e) = (self.root_cutout, self.radius, self.hinge_offset);
         let n = self.segments;
         let edge = |j: usize| (r0 * r0 + j as f64 * (rt * rt - r0 * r0) / n as f64).sqrt();
@@ -88,7 +92,9 @@ impl BladeLayout {
         let segments: Vec<Segment> = (0..n)
             .map(|j| {
                 let (a, b) = (edge(j), edge(j + 1));
-                let r = (0.5 * (a * a + b * b)).sqrt();
+                // Node at the strip's mid-span (midpoint rule: exact first
+                // moment of a uniform blade, second moment low by w³/12).
+                let r = 0.5 * (a + b);
                 let width = b - a;
                 Segment {
                     s: r - e,
@@ -101,19 +107,20 @@ impl BladeLayout {
             })
             .collect();
         let spar_len = r0 - e;
-        let mut points = vec![(0.5 * spar_len, self.mass_per_length * spar_len)];
-        points.extend(segments.iter().map(|g| (g.s, g.mass)));
+        let strip = |s: f64, w: f64| (s, self.mass_per_length * w, self.mass_per_length * w * w * w / 12.0);
+        let mut points = vec![strip(0.5 * spar_len, spar_len)];
+        points.extend(segments.iter().map(|g| strip(g.s, g.width)));
         (segments, points)
     }
 }
 
 impl BladeMass {
-    pub fn from_points(points: &[(f64, f64)]) -> Self {
+    pub fn from_points(points: &[(f64, f64, f64)]) -> Self {
         let mut m = BladeMass { mass: 0.0, s1: 0.0, s2: 0.0 };
-        for &(s, dm) in points {
+        for &(s, dm, di) in points {
             m.mass += dm;
             m.s1 += dm * s;
-            m.s2 += dm * s * s;
+            m.s2 += dm * s * s + di;
         }
         m
     }
@@ -174,6 +181,10 @@ mod tests {
         }
         let total: f64 = pts.iter().map(|p| p.1).sum();
         assert!((total - 0.372 * 28.5).abs() < 1e-12);
+        // Moments equal the continuous uniform blade's: m L²/2 and m L³/3.
+        let m = BladeMass::from_points(&pts);
+        assert!((m.s1 - 0.372 * 28.5f64.powi(2) / 2.0).abs() < 1e-9);
+        assert!((m.s2 - 0.372 * 28.5f64.powi(3) / 3.0).abs() < 1e-9);
         // Only the tip strip loses lift, by the share of it outboard of 0.97 R.
         assert!(seg[..4].iter().all(|g| g.lift_factor == 1.0));
         let last = seg[4];
