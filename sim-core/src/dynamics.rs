@@ -203,9 +203,16 @@ pub fn evaluate(
     let mut azimuths = [0.0; MAX_BLADES];
     let (lag_c, lag_k) = if p.physics.lag_damper { (rot.lag_damper, rot.lag_spring) } else { (0.0, 0.0) };
 
+    let want_tpp = out.is_some() || p.interference.needs_flapping();
+    // Blade azimuths by rotating (cos ψ, sin ψ) by 2π/N: one sin_cos a call.
+    let (s_step, c_step) = (std::f64::consts::TAU / nb as f64).sin_cos();
+    let (sp_phase, cp_phase) = rot.swash_phase.sin_cos();
+    let (mut sp, mut cp) = psi.sin_cos();
     for (i, bl) in blades.iter_mut().enumerate().take(nb) {
+        if i > 0 {
+            (sp, cp) = (sp * c_step + cp * s_step, cp * c_step - sp * s_step);
+        }
         let psi_i = psi + std::f64::consts::TAU * i as f64 / nb as f64;
-        let (sp, cp) = psi_i.sin_cos();
         let to_s = |u: f64, v: f64, w: f64| Vec3::new(cp * u - sp * v, sp * u + cp * v, w);
         let beta = x[blade(i, 0)];
         let zeta = x[blade(i, 1)];
@@ -232,8 +239,9 @@ pub fn evaluate(
         let mut f1a = Vec3::ZERO;
         let mut torque_e = 0.0;
         if p.physics.rotor_aero {
-            let ph = psi_i + rot.swash_phase;
-            let cyclic = -swash.a1s * ph.cos() - swash.b1s * ph.sin();
+            // cos and sin of ψ_i + φ_sp by the angle-sum identities.
+            let (c_ph, s_ph) = (cp * cp_phase - sp * sp_phase, sp * cp_phase + cp * sp_phase);
+            let cyclic = -swash.a1s * c_ph - swash.b1s * s_ph;
             for g in &rot.segments {
                 let v_k = v_h + v_e * g.s;
                 let lam_k = p.inflow.local(&lam, g.r / rot.radius, psi_i);
@@ -339,15 +347,16 @@ pub fn evaluate(
         *bl = BladeEval { e0, e1, torque_e, h, rho_h, e_hat, n_hat, e_z, ..*bl };
 
         // Tip position for the tip-path plane.
-        let tip = rho_h + e_hat * tip_s;
-        let radial = (tip.x * tip.x + tip.y * tip.y).sqrt();
-        let eta = tip.z.atan2(radial);
-        let az = tip.y.atan2(tip.x);
-        eta0 += eta;
-        eta_c += eta * az.cos();
-        eta_s += eta * az.sin();
-        tips[i] = c_sb.tmul_vec(r_hub + tip);
-        azimuths[i] = psi_i;
+        if want_tpp {
+            let tip = rho_h + e_hat * tip_s;
+            let radial = (tip.x * tip.x + tip.y * tip.y).sqrt();
+            let eta = tip.z.atan2(radial);
+            eta0 += eta;
+            eta_c += eta * tip.x / radial;
+            eta_s += eta * tip.y / radial;
+            tips[i] = c_sb.tmul_vec(r_hub + tip);
+            azimuths[i] = psi_i;
+        }
     }
     let nbf = nb as f64;
     let tpp = [eta0 / nbf, -2.0 * eta_c / nbf, -2.0 * eta_s / nbf];

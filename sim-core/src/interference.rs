@@ -47,6 +47,12 @@ pub struct FlowState {
 }
 
 impl InterferenceTables {
+    /// True when the rotor-wash tables depend on wake skew or flapping, so
+    /// that the tip-path plane must be known to evaluate them.
+    pub fn needs_flapping(&self) -> bool {
+        self.rotor_wash.iter().any(|t| t.constant_value().is_none())
+    }
+
     /// Extra air velocity at the component (body axes, ft/s) and the
     /// dynamic-pressure ratio.
     pub fn eval(&self, f: &FlowState) -> (Vec3, f64) {

@@ -48,6 +48,13 @@ pub struct Interference {
     pub tail_rotor: InterferenceTables,
 }
 
+impl Interference {
+    /// True when any component's rotor-wash tables vary with flapping.
+    pub fn needs_flapping(&self) -> bool {
+        [&self.fuselage, &self.htail, &self.vtail, &self.tail_rotor].iter().any(|t| t.needs_flapping())
+    }
+}
+
 /// Where a run starts when no state is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InitialCondition {

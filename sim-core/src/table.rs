@@ -60,7 +60,7 @@ impl Breakpoints {
 
     /// Segment index `i` and fraction `f` so that the value is
     /// `(1-f)·y[i] + f·y[i+1]`, clamped to the table's range.
-    #[inline]
+    #[inline(always)]
     pub fn locate(&self, v: f64) -> (usize, f64) {
         let n = self.x.len();
         if !(v > self.x[0]) {
@@ -69,12 +69,17 @@ impl Breakpoints {
         if v >= self.x[n - 1] {
             return (n - 2, 1.0);
         }
-        let i = match self.uniform {
-            Some((x0, inv_dx)) => (((v - x0) * inv_dx) as usize).min(n - 2),
-            None => self.x.partition_point(|&b| b <= v).saturating_sub(1).min(n - 2),
-        };
-        let f = (v - self.x[i]) / (self.x[i + 1] - self.x[i]);
-        (i, f.clamp(0.0, 1.0))
+        match self.uniform {
+            Some((x0, inv_dx)) => {
+                let u = (v - x0) * inv_dx;
+                let i = (u as usize).min(n - 2);
+                (i, (u - i as f64).clamp(0.0, 1.0))
+            }
+            None => {
+                let i = self.x.partition_point(|&b| b <= v).saturating_sub(1).min(n - 2);
+                (i, ((v - self.x[i]) / (self.x[i + 1] - self.x[i])).clamp(0.0, 1.0))
+            }
+        }
     }
 }
 
@@ -109,6 +114,8 @@ pub struct Table2 {
     pub x: Breakpoints,
     pub y: Breakpoints,
     pub z: Vec<f64>,
+    /// `Some(v)` when every entry is `v`: lookups are then free.
+    constant: Option<f64>,
 }
 
 impl Table2 {
@@ -120,15 +127,23 @@ impl Table2 {
         if let Some(i) = z.iter().position(|v| !v.is_finite()) {
             return Err(TableError::NotFinite { index: i });
         }
-        Ok(Table2 { x, y, z })
+        let constant = z.iter().all(|&v| v == z[0]).then_some(z[0]);
+        Ok(Table2 { x, y, z, constant })
+    }
+    /// The value if the table is the same everywhere.
+    pub fn constant_value(&self) -> Option<f64> {
+        self.constant
     }
     /// A table that is `value` everywhere (used for absent interference data).
     pub fn constant(value: f64) -> Self {
         let bp = || Breakpoints { x: vec![-1.0, 1.0], uniform: Some((-1.0, 0.5)) };
-        Table2 { x: bp(), y: bp(), z: vec![value; 4] }
+        Table2 { x: bp(), y: bp(), z: vec![value; 4], constant: Some(value) }
     }
     #[inline]
     pub fn eval(&self, u: f64, v: f64) -> f64 {
+        if let Some(c) = self.constant {
+            return c;
+        }
         let (i, f) = self.x.locate(u);
         let (j, g) = self.y.locate(v);
         let ny = self.y.len();

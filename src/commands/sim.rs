@@ -1,0 +1,84 @@
+//! `rotorlab sim`: run the in-process model with controls held and write a
+//! time history.
+
+use crate::history;
+use anyhow::{bail, Context, Result};
+use sim_core::{Model, Stick};
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+/// Options of `rotorlab sim`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimArgs {
+    /// Vehicle config.
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// Simulated time to run (s).
+    #[arg(long, default_value_t = 10.0)]
+    pub duration: f64,
+    /// Write the time history here (CSV, one row per step).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Override the config's steps per rotor revolution.
+    #[arg(long)]
+    pub steps_per_rev: Option<usize>,
+    /// Initial airspeed (kt), overriding the config's level-flight guess.
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Pilot stick held for the whole run, inches added to trim: lat,lon,col,ped.
+    #[arg(long, value_delimiter = ',', num_args = 4)]
+    pub stick: Option<Vec<f64>>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimSummary {
+    pub frames: u64,
+    pub sim_time: f64,
+}
+
+pub fn run(a: &SimArgs) -> Result<SimSummary> {
+    if !(a.duration.is_finite() && a.duration > 0.0) {
+        bail!("--duration must be a positive number of seconds, got {}", a.duration);
+    }
+    let mut p = sim_core::config::load(&a.config)?;
+    if let Some(n) = a.steps_per_rev {
+        if !(4..=100_000).contains(&n) {
+            bail!("--steps-per-rev must be between 4 and 100000, got {n}");
+        }
+        p.steps_per_rev = n;
+    }
+    if let Some(kt) = a.speed {
+        if !(kt.is_finite() && (0.0..=250.0).contains(&kt)) {
+            bail!("--speed must be between 0 and 250 kt, got {kt}");
+        }
+        p.initial.airspeed = kt * 6076.115 / 3600.0;
+    }
+    let u = match &a.stick {
+        Some(v) => Stick { lat: v[0], lon: v[1], col: v[2], ped: v[3] },
+        None => Stick::default(),
+    };
+    let mut m = Model::new(p);
+    let steps = (a.duration / m.dt()).round() as u64;
+    let mut out: Option<Box<dyn Write>> = match &a.csv {
+        Some(path) => {
+            let f = std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            Some(Box::new(BufWriter::new(f)))
+        }
+        None => None,
+    };
+    if let Some(w) = out.as_mut() {
+        history::write_header(w)?;
+        history::write_row(w, &m, &u, &m.outputs(&u))?;
+    }
+    for _ in 0..steps {
+        m.step(&u).with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
+        if let Some(w) = out.as_mut() {
+            history::write_row(w, &m, &u, &m.outputs(&u))?;
+        }
+    }
+    if let Some(w) = out.as_mut() {
+        w.flush()?;
+    }
+    Ok(SimSummary { frames: m.frame(), sim_time: m.time() })
+}

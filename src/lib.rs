@@ -1,0 +1,7 @@
+//! The `rotorlab` command line: launcher and analysis commands.
+//!
+//! `main.rs` only parses arguments; each command is a testable `run`
+//! function here that takes its options and returns `anyhow::Result`.
+
+pub mod commands;
+pub mod history;
