@@ -394,14 +394,8 @@ fn airfoil(r: &Reader, a: &Airfoil, field: &str) -> Result<SectionTables, Config
         }
     }
     let low = (0..nl).map(|i| [cl[i], cd[i], cm[i]]).collect();
-    Ok(SectionTables {
-        switch_rad: r.positive(&a.switch_angle, &format!("{field}.switch_angle"), "rad")?,
-        high_alpha,
-        high_mach,
-        high,
-        low_alpha,
-        low,
-    })
+    let switch = r.positive(&a.switch_angle, &format!("{field}.switch_angle"), "rad")?;
+    Ok(SectionTables::new(switch, high_alpha, high_mach, high, low_alpha, low))
 }
 
 fn split(

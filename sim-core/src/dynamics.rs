@@ -386,8 +386,8 @@ pub fn evaluate(
         let v_rel = v_b - wind_b;
         let speed = v_rel.norm();
         let flow = FlowState {
-            alpha: v_rel.z.atan2((v_rel.x * v_rel.x + v_rel.y * v_rel.y).sqrt()),
-            beta: v_rel.y.atan2(v_rel.x),
+            alpha: crate::fastmath::atan2(v_rel.z, (v_rel.x * v_rel.x + v_rel.y * v_rel.y).sqrt()),
+            beta: crate::fastmath::atan2(v_rel.y, v_rel.x),
             airspeed: speed,
             wake_skew,
             a1s: tpp[1],
@@ -443,16 +443,25 @@ pub fn evaluate(
     // Solve for the core accelerations.
     let mut core = [0.0; NC];
     if mode == BodyMode::Free || nc == 7 {
+        // Eliminate the blades; only the upper triangle of the rows that are
+        // solved for is formed (the Schur complement is symmetric).
+        let lo = if mode == BodyMode::Clamped { 6 } else { 0 };
         let mut s = a;
         let mut rhs = rc;
         for bl in blades.iter().take(nb) {
-            for r in 0..NC {
-                let kb = bl.k_beta[r] / bl.d_beta;
-                let kz = bl.k_zeta[r] / bl.d_zeta;
+            let (ib, iz) = (1.0 / bl.d_beta, 1.0 / bl.d_zeta);
+            for r in lo..nc {
+                let kb = bl.k_beta[r] * ib;
+                let kz = bl.k_zeta[r] * iz;
                 rhs[r] -= kb * bl.r_beta + kz * bl.r_zeta;
-                for c in 0..NC {
+                for c in r..nc {
                     s[r][c] -= kb * bl.k_beta[c] + kz * bl.k_zeta[c];
                 }
+            }
+        }
+        for r in lo..nc {
+            for c in r + 1..nc {
+                s[c][r] = s[r][c];
             }
         }
         if mode == BodyMode::Clamped {

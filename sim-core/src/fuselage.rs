@@ -64,8 +64,8 @@ impl FuselageParams {
         if vv < 1e-6 {
             return AeroLoads::default();
         }
-        let alpha = v.z.atan2((v.x * v.x + v.y * v.y).sqrt());
-        let beta = v.y.atan2(v.x);
+        let alpha = crate::fastmath::atan2(v.z, (v.x * v.x + v.y * v.y).sqrt());
+        let beta = crate::fastmath::atan2(v.y, v.x);
         let q = 0.5 * rho * vv * vv * q_ratio;
         let (b_tab, yaw_sign) = if beta.abs() > std::f64::consts::FRAC_PI_2 {
             (beta.signum() * std::f64::consts::PI - beta, -1.0)

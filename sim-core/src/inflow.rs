@@ -86,7 +86,7 @@ impl UniformMomentum {
             let dg = 2.0 * s + 2.0 * li * lam / s;
             let step = if dg.abs() > 1e-9 { g / dg } else { 0.0 };
             li -= step.clamp(-0.02, 0.02);
-            if step.abs() < 1e-13 {
+            if step.abs() < 1e-11 {
                 break;
             }
         }

@@ -21,6 +21,7 @@ pub mod config;
 pub mod controls;
 pub mod dynamics;
 pub mod error;
+pub mod fastmath;
 pub mod fuselage;
 pub mod inflow;
 pub mod interference;

@@ -24,9 +24,40 @@ pub struct SectionTables {
     pub high_mach: Breakpoints,
     /// `[cl, cd, cm]` at each (α, Mach) node, α-major.
     pub high: Vec<[f64; 3]>,
+    /// Cached [`SectionTables::mach_flat`]; set by [`SectionTables::new`].
+    pub flat: bool,
     pub low_alpha: Breakpoints,
     /// `[cl, cd, cm]` at each low-resolution α node.
     pub low: Vec<[f64; 3]>,
+}
+
+impl From<[f64; 3]> for Coeffs {
+    fn from(c: [f64; 3]) -> Coeffs {
+        Coeffs { cl: c[0], cd: c[1], cm: c[2] }
+    }
+}
+
+impl SectionTables {
+    /// Build, caching whether the table is flat in Mach.
+    pub fn new(
+        switch_rad: f64,
+        high_alpha: Breakpoints,
+        high_mach: Breakpoints,
+        high: Vec<[f64; 3]>,
+        low_alpha: Breakpoints,
+        low: Vec<[f64; 3]>,
+    ) -> Self {
+        let mut t = SectionTables { switch_rad, high_alpha, high_mach, high, flat: false, low_alpha, low };
+        t.flat = t.mach_flat();
+        t
+    }
+
+    /// True when every Mach column of the high-resolution table is the same
+    /// (as in all of PSH's tables): the Mach interpolation can be skipped.
+    pub fn mach_flat(&self) -> bool {
+        let nm = self.high_mach.len();
+        self.high.chunks(nm).all(|row| row.iter().all(|c| c == &row[0]))
+    }
 }
 
 #[inline]
@@ -42,8 +73,11 @@ impl SectionTables {
         let a = wrap_pi(alpha);
         let c = if a.abs() <= self.switch_rad {
             let (i, f) = self.high_alpha.locate(a);
-            let (j, g) = self.high_mach.locate(mach);
             let nm = self.high_mach.len();
+            if self.flat {
+                return lerp3(self.high[i * nm], self.high[(i + 1) * nm], f).into();
+            }
+            let (j, g) = self.high_mach.locate(mach);
             let lo = lerp3(self.high[i * nm + j], self.high[i * nm + j + 1], g);
             let hi = lerp3(self.high[(i + 1) * nm + j], self.high[(i + 1) * nm + j + 1], g);
             lerp3(lo, hi, f)
@@ -111,7 +145,7 @@ pub fn section_load(
         return SectionLoad::default();
     }
     let v = v2.sqrt();
-    let alpha = theta + wz.atan2(-wy);
+    let alpha = theta + crate::fastmath::atan2(wz, -wy);
     let mach = v / sound_speed;
     let c = tables.coeffs(alpha, mach);
     let q = 0.5 * rho * v2;
@@ -143,7 +177,7 @@ mod tests {
             .collect();
         let la = Breakpoints::linspace(-std::f64::consts::PI, std::f64::consts::PI, 73).unwrap();
         let low = la.values().iter().map(|&a| [(2.0 * a).sin(), 1.0 - (2.0 * a).cos(), 0.0]).collect();
-        SectionTables { switch_rad: 30f64.to_radians(), high_alpha: ha, high_mach: hm, high, low_alpha: la, low }
+        SectionTables::new(30f64.to_radians(), ha, hm, high, la, low)
     }
 
     #[test]

@@ -83,7 +83,7 @@ impl TailRotorParams {
             let dg = 2.0 * s + 2.0 * li * lam / s + a3 / den;
             let step = g / dg;
             li -= step.clamp(-0.05, 0.05);
-            if step.abs() < 1e-12 {
+            if step.abs() < 1e-11 {
                 break;
             }
         }
