@@ -4,16 +4,49 @@
 //! holds the exact bits of the state and two runs can be compared byte for
 //! byte.
 
-use sim_core::{Model, Outputs, Stick};
+use sim_core::{Model, Outputs};
 use std::io::Write;
 
 /// Column names, with units.
 pub const COLUMNS: &[&str] = &[
-    "time_s", "frame", "north_ft", "east_ft", "altitude_ft", "u_fps", "v_fps", "w_fps", "p_dps", "q_dps", "r_dps",
-    "roll_deg", "pitch_deg", "yaw_deg", "stick_lat_in", "stick_lon_in", "stick_col_in", "stick_ped_in",
-    "collective_deg", "a1s_deg", "b1s_deg", "tail_rotor_pitch_deg", "tpp_a0_deg", "tpp_a1s_deg", "tpp_b1s_deg",
-    "inflow_ratio", "rotor_thrust_lb", "shaft_torque_ftlb", "shaft_power_hp", "tail_rotor_thrust_lb",
-    "flap1_deg", "flap2_deg", "flap3_deg", "flap4_deg", "lag1_deg", "lag2_deg", "lag3_deg", "lag4_deg",
+    "time_s",
+    "frame",
+    "north_ft",
+    "east_ft",
+    "altitude_ft",
+    "u_fps",
+    "v_fps",
+    "w_fps",
+    "p_dps",
+    "q_dps",
+    "r_dps",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "stick_lat_in",
+    "stick_lon_in",
+    "stick_col_in",
+    "stick_ped_in",
+    "collective_deg",
+    "a1s_deg",
+    "b1s_deg",
+    "tail_rotor_pitch_deg",
+    "tpp_a0_deg",
+    "tpp_a1s_deg",
+    "tpp_b1s_deg",
+    "inflow_ratio",
+    "rotor_thrust_lb",
+    "shaft_torque_ftlb",
+    "shaft_power_hp",
+    "tail_rotor_thrust_lb",
+    "flap1_deg",
+    "flap2_deg",
+    "flap3_deg",
+    "flap4_deg",
+    "lag1_deg",
+    "lag2_deg",
+    "lag3_deg",
+    "lag4_deg",
 ];
 
 /// Write the header line.
@@ -21,9 +54,8 @@ pub fn write_header(w: &mut impl Write) -> std::io::Result<()> {
     writeln!(w, "{}", COLUMNS.join(","))
 }
 
-/// One row for the model's current state, with `o` its outputs for `u`.
-pub fn write_row(w: &mut impl Write, m: &Model, u: &Stick, o: &Outputs) -> std::io::Result<()> {
-    let _ = u;
+/// One row for the model's current state, with `o` its outputs.
+pub fn write_row(w: &mut impl Write, m: &Model, o: &Outputs) -> std::io::Result<()> {
     let s = m.state();
     let pos = s.position_ned();
     let v = s.velocity_body();

@@ -5,7 +5,11 @@ use clap::{Parser, Subcommand};
 use rotorlab::commands::{bench, sim};
 
 #[derive(Parser)]
-#[command(name = "rotorlab", version, about = "Real-time piloted helicopter simulation: launcher and analysis")]
+#[command(
+    name = "rotorlab",
+    version,
+    about = "Real-time piloted helicopter simulation: launcher and analysis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -27,7 +31,10 @@ fn main() -> Result<()> {
                 "simulated {:.3} s in {} frames{}",
                 s.sim_time,
                 s.frames,
-                a.csv.as_ref().map_or(String::new(), |p| format!("; time history in {}", p.display()))
+                a.csv.as_ref().map_or(String::new(), |p| format!(
+                    "; time history in {}",
+                    p.display()
+                ))
             );
         }
         Command::Bench(a) => {

@@ -46,7 +46,11 @@ pub fn standard(alt_ft: f64) -> Air {
     let (mut t, mut p) = (288.15, 101_325.0);
     for (k, &(base, lapse)) in LAYERS.iter().enumerate() {
         let top = LAYERS.get(k + 1).map_or(TOP_M, |l| l.0);
-        let dh = if k + 1 < LAYERS.len() && h > top { top - base } else { h - base };
+        let dh = if k + 1 < LAYERS.len() && h > top {
+            top - base
+        } else {
+            h - base
+        };
         let t1 = t + lapse * dh;
         p *= if lapse == 0.0 {
             (-G0 * dh / (R_AIR * t)).exp()

@@ -47,7 +47,9 @@ struct File {
 struct Meta {
     name: String,
     format: u32,
+    /// Free text for readers of the file.
     #[serde(default)]
+    #[allow(dead_code)]
     description: Option<String>,
 }
 
@@ -191,7 +193,9 @@ struct Column {
     values: Vec<f64>,
     unit: String,
     source: String,
+    /// Free text for readers (corrections, caveats).
     #[serde(default)]
+    #[allow(dead_code)]
     note: Option<String>,
 }
 
@@ -319,7 +323,9 @@ pub fn load(path: &Path) -> Result<Params, ConfigError> {
 /// Parse config text; `path` names the file in errors.
 pub fn parse(text: &str, path: &Path) -> Result<Params, ConfigError> {
     let file: File = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
         let field = line.map_or("(parse)".to_string(), |l| format!("(line {l})"));
         ConfigError::new(path, field, e.message().to_string())
     })?;
@@ -345,7 +351,10 @@ fn airfoil(r: &Reader, a: &Airfoil, field: &str) -> Result<SectionTables, Config
     let nm = a.high.mach.len();
     for (name, col) in [("cl", &a.high.cl), ("cd", &a.high.cd), ("cm", &a.high.cm)] {
         if col.len() != nm {
-            return Err(r.err(&format!("{hf}.{name}"), format!("has {} Mach columns but `mach` has {nm}", col.len())));
+            return Err(r.err(
+                &format!("{hf}.{name}"),
+                format!("has {} Mach columns but `mach` has {nm}", col.len()),
+            ));
         }
         for (j, c) in col.iter().enumerate() {
             r.values(c, n, &format!("{hf}.{name}[{j}]"))?;
@@ -355,8 +364,11 @@ fn airfoil(r: &Reader, a: &Airfoil, field: &str) -> Result<SectionTables, Config
         return Err(r.err(field, "tables need a `source`"));
     }
     // A single Mach column is duplicated so that interpolation is flat in Mach.
-    let (mach, cols): (Vec<f64>, Vec<usize>) =
-        if nm == 1 { (vec![0.0, 1.0], vec![0, 0]) } else { (a.high.mach.clone(), (0..nm).collect()) };
+    let (mach, cols): (Vec<f64>, Vec<usize>) = if nm == 1 {
+        (vec![0.0, 1.0], vec![0, 0])
+    } else {
+        (a.high.mach.clone(), (0..nm).collect())
+    };
     let high_mach = r.breakpoints(&mach, "nd", &format!("{hf}.mach"), "nd")?;
     let mut high = Vec::with_capacity(n * cols.len());
     for i in 0..n {
@@ -380,22 +392,38 @@ fn airfoil(r: &Reader, a: &Airfoil, field: &str) -> Result<SectionTables, Config
             ("high", "cl") => a.high.cl[0].as_slice(),
             ("high", "cd") => a.high.cd[0].as_slice(),
             ("high", "cm") => a.high.cm[0].as_slice(),
-            _ => return Err(r.err(&cf, "table must be `high` or `low`, column `cl`, `cd` or `cm`")),
+            _ => {
+                return Err(r.err(
+                    &cf,
+                    "table must be `high` or `low`, column `cl`, `cd` or `cm`",
+                ))
+            }
         };
         match col.get(c.row) {
             Some(&v) if v == c.corrected => {}
             Some(&v) => {
-                return Err(r.err(&cf, format!("row {} holds {v}, not the corrected value {}", c.row, c.corrected)))
+                return Err(r.err(
+                    &cf,
+                    format!(
+                        "row {} holds {v}, not the corrected value {}",
+                        c.row, c.corrected
+                    ),
+                ))
             }
             None => return Err(r.err(&cf, format!("row {} is outside the table", c.row))),
         }
         if c.reason.trim().is_empty() || c.original == c.corrected {
-            return Err(r.err(&cf, "a correction needs a reason and an original that differs"));
+            return Err(r.err(
+                &cf,
+                "a correction needs a reason and an original that differs",
+            ));
         }
     }
     let low = (0..nl).map(|i| [cl[i], cd[i], cm[i]]).collect();
     let switch = r.positive(&a.switch_angle, &format!("{field}.switch_angle"), "rad")?;
-    Ok(SectionTables::new(switch, high_alpha, high_mach, high, low_alpha, low))
+    Ok(SectionTables::new(
+        switch, high_alpha, high_mach, high, low_alpha, low,
+    ))
 }
 
 fn split(
@@ -408,36 +436,53 @@ fn split(
     field: &str,
 ) -> Result<SplitTable, ConfigError> {
     if c.unit != unit {
-        return Err(r.err(&format!("{field}.unit"), format!("expected `{unit}`, found `{}`", c.unit)));
+        return Err(r.err(
+            &format!("{field}.unit"),
+            format!("expected `{unit}`, found `{}`", c.unit),
+        ));
     }
     if c.source.trim().is_empty() {
         return Err(r.err(&format!("{field}.source"), "every table needs a source"));
     }
     let v = r.values(&c.values, hi.len(), &format!("{field}.values"))?;
     let low = odli(lo.values(), hi, v).map_err(|e| r.err(field, e.to_string()))?;
-    let mk = |x: &Breakpoints, y: Vec<f64>| Table1::new(x.clone(), y).map_err(|e| r.err(field, e.to_string()));
-    Ok(SplitTable { switch_rad: switch, high: mk(hi, v.to_vec())?, low: mk(lo, low)? })
+    let mk = |x: &Breakpoints, y: Vec<f64>| {
+        Table1::new(x.clone(), y).map_err(|e| r.err(field, e.to_string()))
+    };
+    Ok(SplitTable {
+        switch_rad: switch,
+        high: mk(hi, v.to_vec())?,
+        low: mk(lo, low)?,
+    })
 }
 
 fn table2(r: &Reader, t: &Table2Cfg, field: &str) -> Result<Table2, ConfigError> {
     let x = r.axis(&t.x, &format!("{field}.x"), "rad")?;
     let y = r.axis(&t.y, &format!("{field}.y"), "rad")?;
     if t.unit != "nd" {
-        return Err(r.err(&format!("{field}.unit"), format!("expected `nd`, found `{}`", t.unit)));
+        return Err(r.err(
+            &format!("{field}.unit"),
+            format!("expected `nd`, found `{}`", t.unit),
+        ));
     }
     if t.source.trim().is_empty() {
         return Err(r.err(&format!("{field}.source"), "every table needs a source"));
     }
     if t.values.len() != x.len() {
-        return Err(r.err(&format!("{field}.values"), format!("has {} rows but `x` has {}", t.values.len(), x.len())));
+        return Err(r.err(
+            &format!("{field}.values"),
+            format!("has {} rows but `x` has {}", t.values.len(), x.len()),
+        ));
     }
     let mut z = Vec::with_capacity(x.len() * y.len());
     for (i, row) in t.values.iter().enumerate() {
         z.extend_from_slice(r.values(row, y.len(), &format!("{field}.values[{i}]"))?);
     }
-    if let (Some(o), None) = (&t.original, &t.note) {
-        let _ = o;
-        return Err(r.err(&format!("{field}.note"), "a table with an `original` needs a `note` saying why"));
+    if t.original.is_some() && t.note.is_none() {
+        return Err(r.err(
+            &format!("{field}.note"),
+            "a table with an `original` needs a `note` saying why",
+        ));
     }
     Table2::new(x, y, z).map_err(|e| r.err(field, e.to_string()))
 }
@@ -448,21 +493,33 @@ fn interference(r: &Reader, c: &InterfCfg, field: &str) -> Result<InterferenceTa
         q_ratio: t(&c.q_ratio, "q_ratio")?,
         fuselage_downwash: t(&c.fuselage_downwash, "fuselage_downwash")?,
         fuselage_sidewash: t(&c.fuselage_sidewash, "fuselage_sidewash")?,
-        rotor_wash: [t(&c.rotor_wash_x, "rotor_wash_x")?, t(&c.rotor_wash_y, "rotor_wash_y")?, t(&c.rotor_wash_z, "rotor_wash_z")?],
+        rotor_wash: [
+            t(&c.rotor_wash_x, "rotor_wash_x")?,
+            t(&c.rotor_wash_y, "rotor_wash_y")?,
+            t(&c.rotor_wash_z, "rotor_wash_z")?,
+        ],
     })
 }
 
 fn unit_axes(r: &Reader, s: &Surface, field: &str) -> Result<Mat3, ConfigError> {
     let v = |a: [f64; 3]| Vec3::from_array(a);
     let (x, y, z) = (v(s.span_axis), v(s.chord_axis), v(s.normal_axis));
-    let ortho = [x.dot(y), y.dot(z), z.dot(x)].iter().all(|d| d.abs() < 1e-9);
+    let ortho = [x.dot(y), y.dot(z), z.dot(x)]
+        .iter()
+        .all(|d| d.abs() < 1e-9);
     let unit = [x, y, z].iter().all(|a| (a.norm() - 1.0).abs() < 1e-9);
     let right = (x.cross(y) - z).norm() < 1e-9;
     if !(ortho && unit && right) {
-        return Err(r.err(&format!("{field}.span_axis"), "span, chord and normal axes must be a right-handed orthonormal set"));
+        return Err(r.err(
+            &format!("{field}.span_axis"),
+            "span, chord and normal axes must be a right-handed orthonormal set",
+        ));
     }
     if s.axes_source.trim().is_empty() {
-        return Err(r.err(&format!("{field}.axes_source"), "say where the axes come from"));
+        return Err(r.err(
+            &format!("{field}.axes_source"),
+            "say where the axes come from",
+        ));
     }
     Ok(Mat3::from_rows(x, y, z))
 }
@@ -474,7 +531,11 @@ fn surface(r: &Reader, s: &Surface, cg: Vec3, field: &str) -> Result<SurfacePara
         chord: r.positive(&s.chord, &format!("{field}.chord"), "ft")?,
         span: r.positive(&s.span, &format!("{field}.span"), "ft")?,
         incidence: r.get(&s.incidence, &format!("{field}.incidence"), "rad")?,
-        lift_factor: r.non_negative(&s.lift_deficiency, &format!("{field}.lift_deficiency"), "nd")?,
+        lift_factor: r.non_negative(
+            &s.lift_deficiency,
+            &format!("{field}.lift_deficiency"),
+            "nd",
+        )?,
         tables: airfoil(r, &s.airfoil, &format!("{field}.airfoil"))?,
     })
 }
@@ -490,15 +551,22 @@ fn axis_rig(r: &Reader, a: &AxisCfg, field: &str) -> Result<(AxisRig, f64), Conf
     if !(upper > lower) {
         return Err(r.err(&f("upper_limit"), "must be above lower_limit"));
     }
-    let rig = AxisRig { bias: r.get(&a.bias, &f("bias"), "rad")?, gain, lower, upper };
+    let rig = AxisRig {
+        bias: r.get(&a.bias, &f("bias"), "rad")?,
+        gain,
+        lower,
+        upper,
+    };
     Ok((rig, r.get(&a.trim, &f("trim"), "in")?))
 }
 
 fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     if f.meta.format != 1 {
-        return Err(r.err("meta.format", format!("format {} is not supported (expected 1)", f.meta.format)));
+        return Err(r.err(
+            "meta.format",
+            format!("format {} is not supported (expected 1)", f.meta.format),
+        ));
     }
-    let _ = &f.meta.description;
     let g = r.positive(&f.environment.gravity, "environment.gravity", "ft/s2")?;
     let m = &f.mass;
     let cg = Vec3::new(
@@ -511,13 +579,19 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     let mr = &f.main_rotor;
     let blades = r.count(&mr.blades, "main_rotor.blades", 2)?;
     if blades > crate::state::MAX_BLADES {
-        return Err(r.err("main_rotor.blades", format!("at most {} blades are supported", crate::state::MAX_BLADES)));
+        return Err(r.err(
+            "main_rotor.blades",
+            format!("at most {} blades are supported", crate::state::MAX_BLADES),
+        ));
     }
     let radius = r.positive(&mr.radius, "main_rotor.radius", "ft")?;
     let hinge_offset = r.non_negative(&mr.hinge_offset, "main_rotor.hinge_offset", "ft")?;
     let root_cutout = r.non_negative(&mr.root_cutout, "main_rotor.root_cutout", "ft")?;
     if !(hinge_offset < root_cutout && root_cutout < radius) {
-        return Err(r.err("main_rotor.root_cutout", "need hinge_offset < root_cutout < radius"));
+        return Err(r.err(
+            "main_rotor.root_cutout",
+            "need hinge_offset < root_cutout < radius",
+        ));
     }
     let tip_loss = r.positive(&mr.tip_loss_factor, "main_rotor.tip_loss_factor", "nd")?;
     if tip_loss > 1.0 {
@@ -528,12 +602,21 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         hinge_offset,
         root_cutout,
         segments: r.count(&mr.segments, "main_rotor.segments", 1)?,
-        mass_per_length: r.positive(&mr.mass_per_length, "main_rotor.mass_per_length", "slug/ft")?,
+        mass_per_length: r.positive(
+            &mr.mass_per_length,
+            "main_rotor.mass_per_length",
+            "slug/ft",
+        )?,
         twist: r.get(&mr.twist, "main_rotor.twist", "rad")?,
         tip_loss: mr.use_tip_loss.then_some(tip_loss),
     };
     let (segments, points) = layout.build();
-    let _ = r.positive(&mr.nominal_lift_slope, "main_rotor.nominal_lift_slope", "1/rad")?;
+    // Only for the Lock-number consistency check; validated here.
+    r.positive(
+        &mr.nominal_lift_slope,
+        "main_rotor.nominal_lift_slope",
+        "1/rad",
+    )?;
     let rotor = RotorParams {
         blades,
         radius,
@@ -562,7 +645,10 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     let gross = r.positive(&m.gross_weight, "mass.gross_weight", "lb")? / g;
     let fuselage_mass = gross - blades as f64 * rotor.mass.mass;
     if !(fuselage_mass > 0.0) {
-        return Err(r.err("mass.gross_weight", "gross weight must exceed the blades' weight"));
+        return Err(r.err(
+            "mass.gross_weight",
+            "gross weight must exceed the blades' weight",
+        ));
     }
     let inertia = {
         let i = |q: &Q, n: &str| r.get(q, &format!("mass.{n}"), "slug*ft2");
@@ -573,7 +659,11 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         );
         let (ixy, ixz, iyz) = (i(&m.ixy, "ixy")?, i(&m.ixz, "ixz")?, i(&m.iyz, "iyz")?);
         // Thesis finertia = [ixx ixy ixz; ixy iyy iyz; ixz iyz izz].
-        let t = Mat3::from_rows(Vec3::new(ixx, ixy, ixz), Vec3::new(ixy, iyy, iyz), Vec3::new(ixz, iyz, izz));
+        let t = Mat3::from_rows(
+            Vec3::new(ixx, ixy, ixz),
+            Vec3::new(ixy, iyy, iyz),
+            Vec3::new(ixz, iyz, izz),
+        );
         let d1 = ixx;
         let d2 = ixx * iyy - ixy * ixy;
         let d3 = t.r[0].dot(t.r[1].cross(t.r[2]));
@@ -586,10 +676,19 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     // Fuselage.
     let fu = &f.fuselage;
     if fu.low_method != "odli" {
-        return Err(r.err("fuselage.low_method", "only \"odli\" (the thesis's linear extrapolation) is supported"));
+        return Err(r.err(
+            "fuselage.low_method",
+            "only \"odli\" (the thesis's linear extrapolation) is supported",
+        ));
     }
-    let (ha, hb) = (r.axis(&fu.high_alpha, "fuselage.high_alpha", "rad")?, r.axis(&fu.high_beta, "fuselage.high_beta", "rad")?);
-    let (la, lb) = (r.axis(&fu.low_alpha, "fuselage.low_alpha", "rad")?, r.axis(&fu.low_beta, "fuselage.low_beta", "rad")?);
+    let (ha, hb) = (
+        r.axis(&fu.high_alpha, "fuselage.high_alpha", "rad")?,
+        r.axis(&fu.high_beta, "fuselage.high_beta", "rad")?,
+    );
+    let (la, lb) = (
+        r.axis(&fu.low_alpha, "fuselage.low_alpha", "rad")?,
+        r.axis(&fu.low_beta, "fuselage.low_beta", "rad")?,
+    );
     let asw = r.positive(&fu.alpha_switch, "fuselage.alpha_switch", "rad")?;
     let bsw = r.positive(&fu.beta_switch, "fuselage.beta_switch", "rad")?;
     let fuselage = FuselageParams {
@@ -601,9 +700,6 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         roll: split(r, &fu.roll, &hb, &lb, bsw, "ft3", "fuselage.roll")?,
         yaw: split(r, &fu.yaw, &hb, &lb, bsw, "ft3", "fuselage.yaw")?,
     };
-    for c in [&fu.lift, &fu.drag, &fu.pitch, &fu.side, &fu.roll, &fu.yaw] {
-        let _ = &c.note;
-    }
 
     // Tail rotor.
     let t = &f.tail_rotor;
@@ -611,10 +707,15 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     if sign != 1.0 && sign != -1.0 {
         return Err(r.err("tail_rotor.rotation_sign", "must be +1 or −1"));
     }
-    let _ = r.get(&t.pitch_bias, "tail_rotor.pitch_bias", "rad")?;
+    // Recorded and unit-checked, not used: its meaning is not printed.
+    r.get(&t.pitch_bias, "tail_rotor.pitch_bias", "rad")?;
     let tail_rotor = TailRotorParams {
         location: station(r, &t.fs, &t.bl, &t.wl, cg, "tail_rotor")?,
-        rotor_from_body: Mat3::child_from_parent_x(r.get(&t.rotation_about_x, "tail_rotor.rotation_about_x", "rad")?),
+        rotor_from_body: Mat3::child_from_parent_x(r.get(
+            &t.rotation_about_x,
+            "tail_rotor.rotation_about_x",
+            "rad",
+        )?),
         blades: r.count(&t.blades, "tail_rotor.blades", 2)? as f64,
         radius: r.positive(&t.radius, "tail_rotor.radius", "ft")?,
         chord: r.positive(&t.chord, "tail_rotor.chord", "ft")?,
@@ -623,7 +724,11 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         twist: r.get(&t.twist, "tail_rotor.twist", "rad")?,
         tip_loss: r.positive(&t.tip_loss, "tail_rotor.tip_loss", "nd")?,
         tan_delta3: r.get(&t.tan_delta3, "tail_rotor.tan_delta3", "nd")?,
-        coning_per_thrust: r.non_negative(&t.coning_per_thrust, "tail_rotor.coning_per_thrust", "rad/lb")?,
+        coning_per_thrust: r.non_negative(
+            &t.coning_per_thrust,
+            "tail_rotor.coning_per_thrust",
+            "rad/lb",
+        )?,
         drag_poly: [
             r.get(&t.drag_d0, "tail_rotor.drag_d0", "nd")?,
             r.get(&t.drag_d1, "tail_rotor.drag_d1", "1/rad")?,
@@ -660,7 +765,10 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
     };
     let drivetrain = match &f.drivetrain {
         DrivetrainCfg::Governed => Drivetrain::Governed,
-        DrivetrainCfg::FreeWheel { engine_torque, inertia } => Drivetrain::FreeWheel {
+        DrivetrainCfg::FreeWheel {
+            engine_torque,
+            inertia,
+        } => Drivetrain::FreeWheel {
             engine_torque: r.get(engine_torque, "drivetrain.engine_torque", "ft*lb")?,
             inertia: r.non_negative(inertia, "drivetrain.inertia", "slug*ft2")?,
         },
@@ -680,14 +788,26 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         inflow,
         interference: Interference {
             fuselage: interference(r, &f.interference.fuselage, "interference.fuselage")?,
-            htail: interference(r, &f.interference.horizontal_tail, "interference.horizontal_tail")?,
-            vtail: interference(r, &f.interference.vertical_tail, "interference.vertical_tail")?,
+            htail: interference(
+                r,
+                &f.interference.horizontal_tail,
+                "interference.horizontal_tail",
+            )?,
+            vtail: interference(
+                r,
+                &f.interference.vertical_tail,
+                "interference.vertical_tail",
+            )?,
             tail_rotor: interference(r, &f.interference.tail_rotor, "interference.tail_rotor")?,
         },
         rigging: Rigging { lat, lon, col, ped },
         yaw_filter: SecondOrderFilter {
             zeta: r.positive(&c.yaw_filter_damping, "controls.yaw_filter_damping", "nd")?,
-            omega: r.positive(&c.yaw_filter_frequency, "controls.yaw_filter_frequency", "rad/s")?,
+            omega: r.positive(
+                &c.yaw_filter_frequency,
+                "controls.yaw_filter_frequency",
+                "rad/s",
+            )?,
         },
         drivetrain,
         steps_per_rev,
@@ -698,7 +818,12 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
             r.get(&e.wind_down, "environment.wind_down", "ft/s")?,
         ),
         physics: Physics::default(),
-        trim: Stick { lat: lat_t, lon: lon_t, col: col_t, ped: ped_t },
+        trim: Stick {
+            lat: lat_t,
+            lon: lon_t,
+            col: col_t,
+            ped: ped_t,
+        },
         initial: ic,
     })
 }

@@ -45,12 +45,26 @@ pub struct Stick {
     pub ped: f64,
 }
 
-impl Stick {
-    pub fn add(self, o: Stick) -> Stick {
-        Stick { lat: self.lat + o.lat, lon: self.lon + o.lon, col: self.col + o.col, ped: self.ped + o.ped }
+impl std::ops::Add for Stick {
+    type Output = Stick;
+    fn add(self, o: Stick) -> Stick {
+        Stick {
+            lat: self.lat + o.lat,
+            lon: self.lon + o.lon,
+            col: self.col + o.col,
+            ped: self.ped + o.ped,
+        }
     }
+}
+
+impl Stick {
     pub fn axes(&self) -> [(&'static str, f64); 4] {
-        [("lat", self.lat), ("lon", self.lon), ("col", self.col), ("ped", self.ped)]
+        [
+            ("lat", self.lat),
+            ("lon", self.lon),
+            ("col", self.col),
+            ("ped", self.ped),
+        ]
     }
     /// Rejects NaN or infinite entries.
     pub fn check_finite(&self) -> Result<(), StepError> {
@@ -105,7 +119,12 @@ impl Rigging {
             let (a, b) = r.stops();
             v.clamp(a, b)
         };
-        Stick { lat: c(&self.lat, s.lat), lon: c(&self.lon, s.lon), col: c(&self.col, s.col), ped: c(&self.ped, s.ped) }
+        Stick {
+            lat: c(&self.lat, s.lat),
+            lon: c(&self.lon, s.lon),
+            col: c(&self.col, s.col),
+            ped: c(&self.ped, s.ped),
+        }
     }
 }
 
@@ -120,6 +139,9 @@ pub struct SecondOrderFilter {
 impl SecondOrderFilter {
     #[inline]
     pub fn derivative(&self, x: f64, xdot: f64, u: f64) -> (f64, f64) {
-        (xdot, self.omega * self.omega * (u - x) - 2.0 * self.zeta * self.omega * xdot)
+        (
+            xdot,
+            self.omega * self.omega * (u - x) - 2.0 * self.zeta * self.omega * xdot,
+        )
     }
 }

@@ -110,7 +110,11 @@ fn outer(a: Vec3, b: Vec3) -> Mat3 {
 
 #[inline]
 fn skew(c: Vec3) -> Mat3 {
-    Mat3::from_rows(Vec3::new(0.0, -c.z, c.y), Vec3::new(c.z, 0.0, -c.x), Vec3::new(-c.y, c.x, 0.0))
+    Mat3::from_rows(
+        Vec3::new(0.0, -c.z, c.y),
+        Vec3::new(c.z, 0.0, -c.x),
+        Vec3::new(-c.y, c.x, 0.0),
+    )
 }
 
 /// Solve `a x = b` for symmetric positive-definite `a` (leading n×n) in
@@ -170,8 +174,12 @@ pub fn evaluate(
     let altitude = -x[POS + 2];
     let air = atmosphere::standard(altitude);
     let wind_b = c_eb.tmul_vec(p.wind_ned);
-    let g_b = if p.physics.gravity { c_eb.tmul_vec(Vec3::Z * p.gravity) } else { Vec3::ZERO };
-    let stick = p.rigging.clamp(p.trim.add(*pilot));
+    let g_b = if p.physics.gravity {
+        c_eb.tmul_vec(Vec3::Z * p.gravity)
+    } else {
+        Vec3::ZERO
+    };
+    let stick = p.rigging.clamp(p.trim + *pilot);
     let swash = p.rigging.apply(stick);
     let omega = x[ROTOR_SPEED];
     let psi = x[AZIMUTH];
@@ -201,7 +209,11 @@ pub fn evaluate(
     let (mut eta0, mut eta_c, mut eta_s) = (0.0, 0.0, 0.0);
     let mut tips = [Vec3::ZERO; MAX_BLADES];
     let mut azimuths = [0.0; MAX_BLADES];
-    let (lag_c, lag_k) = if p.physics.lag_damper { (rot.lag_damper, rot.lag_spring) } else { (0.0, 0.0) };
+    let (lag_c, lag_k) = if p.physics.lag_damper {
+        (rot.lag_damper, rot.lag_spring)
+    } else {
+        (0.0, 0.0)
+    };
 
     let want_tpp = out.is_some() || p.interference.needs_flapping();
     // Blade azimuths by rotating (cos ψ, sin ψ) by 2π/N: one sin_cos a call.
@@ -269,7 +281,10 @@ pub fn evaluate(
         }
 
         // Velocity-product accelerations at the hinge (b0) and per unit span (b1).
-        let b0 = w_s.cross(v_s) + w_s.cross(w_s.cross(r_hub)) + w_x_oz.cross(rho_h) + big_w.cross(big_w.cross(rho_h));
+        let b0 = w_s.cross(v_s)
+            + w_s.cross(w_s.cross(r_hub))
+            + w_x_oz.cross(rho_h)
+            + big_w.cross(big_w.cross(rho_h));
         let b1 = w_x_oz.cross(e_hat)
             + big_w.cross(big_w.cross(e_hat))
             + big_w.cross(edot) * 2.0
@@ -324,7 +339,8 @@ pub fn evaluate(
         }
         put3(&mut a, 3, 3, &jm);
         let m_vo = zr * m.mass + ze * m.s1;
-        let m_wo = h.cross(zr) * m.mass + (h.cross(ze) + e_hat.cross(zr)) * m.s1 + e_hat.cross(ze) * m.s2;
+        let m_wo =
+            h.cross(zr) * m.mass + (h.cross(ze) + e_hat.cross(zr)) * m.s1 + e_hat.cross(ze) * m.s2;
         let m_oo = m.mass * zr.dot(zr) + 2.0 * m.s1 * zr.dot(ze) + m.s2 * ze.dot(ze);
         for k in 0..3 {
             a[k][6] += m_vo.to_array()[k];
@@ -339,12 +355,43 @@ pub fn evaluate(
         let kb_w = h.cross(n_hat) * m.s1 + e_hat.cross(n_hat) * m.s2;
         let kz_v = e_z * m.s1;
         let kz_w = h.cross(e_z) * m.s1 + e_hat.cross(e_z) * m.s2;
-        let (kbv, kbw, kzv, kzw) = (kb_v.to_array(), kb_w.to_array(), kz_v.to_array(), kz_w.to_array());
-        bl.k_beta = [kbv[0], kbv[1], kbv[2], kbw[0], kbw[1], kbw[2], m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat)];
-        bl.k_zeta = [kzv[0], kzv[1], kzv[2], kzw[0], kzw[1], kzw[2], m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z)];
+        let (kbv, kbw, kzv, kzw) = (
+            kb_v.to_array(),
+            kb_w.to_array(),
+            kz_v.to_array(),
+            kz_w.to_array(),
+        );
+        bl.k_beta = [
+            kbv[0],
+            kbv[1],
+            kbv[2],
+            kbw[0],
+            kbw[1],
+            kbw[2],
+            m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat),
+        ];
+        bl.k_zeta = [
+            kzv[0],
+            kzv[1],
+            kzv[2],
+            kzw[0],
+            kzw[1],
+            kzw[2],
+            m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z),
+        ];
         bl.d_beta = m.s2;
         bl.d_zeta = m.s2 * cb * cb;
-        *bl = BladeEval { e0, e1, torque_e, h, rho_h, e_hat, n_hat, e_z, ..*bl };
+        *bl = BladeEval {
+            e0,
+            e1,
+            torque_e,
+            h,
+            rho_h,
+            e_hat,
+            n_hat,
+            e_z,
+            ..*bl
+        };
 
         // Tip position for the tip-path plane.
         if want_tpp {
@@ -380,8 +427,12 @@ pub fn evaluate(
     // Airframe loads (body axes, about the cg).
     let mut f_air = Vec3::ZERO;
     let mut m_air = Vec3::ZERO;
-    let (mut fus, mut ht, mut vt, mut tr) =
-        (AeroLoads::default(), AeroLoads::default(), AeroLoads::default(), TailRotorLoads::default());
+    let (mut fus, mut ht, mut vt, mut tr) = (
+        AeroLoads::default(),
+        AeroLoads::default(),
+        AeroLoads::default(),
+        TailRotorLoads::default(),
+    );
     if p.physics.airframe_aero {
         let v_rel = v_b - wind_b;
         let speed = v_rel.norm();
@@ -423,7 +474,10 @@ pub fn evaluate(
     }
     let (nc, engine, j_drive) = match p.drivetrain {
         Drivetrain::Governed => (6, 0.0, 0.0),
-        Drivetrain::FreeWheel { engine_torque, inertia } => (7, engine_torque, inertia),
+        Drivetrain::FreeWheel {
+            engine_torque,
+            inertia,
+        } => (7, engine_torque, inertia),
     };
     rc[6] += engine;
     if j_drive > 0.0 {
@@ -503,11 +557,9 @@ pub fn evaluate(
     if mode == BodyMode::Free {
         let pos_dot = c_eb.mul_vec(v_b);
         let qd = q.derivative(w_b);
-        for k in 0..3 {
-            dx[POS + k] = pos_dot.to_array()[k];
-            dx[VEL + k] = vdot_b.to_array()[k];
-            dx[RATE + k] = wdot_b.to_array()[k];
-        }
+        dx[POS..POS + 3].copy_from_slice(&pos_dot.to_array());
+        dx[VEL..VEL + 3].copy_from_slice(&vdot_b.to_array());
+        dx[RATE..RATE + 3].copy_from_slice(&wdot_b.to_array());
         dx[QUAT] = qd.w;
         dx[QUAT + 1] = qd.x;
         dx[QUAT + 2] = qd.y;
@@ -516,7 +568,9 @@ pub fn evaluate(
     dx[AZIMUTH] = omega;
     dx[ROTOR_SPEED] = if nc == 7 { core[6] } else { 0.0 };
     dx[INFLOW..INFLOW + dlam.len()].copy_from_slice(&dlam);
-    let (f0, f1) = p.yaw_filter.derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
+    let (f0, f1) = p
+        .yaw_filter
+        .derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
     dx[YAW_FILTER] = f0;
     dx[YAW_FILTER + 1] = f1;
 

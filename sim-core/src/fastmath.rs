@@ -5,6 +5,9 @@
 //! and being plain Rust arithmetic it gives the same bits on every machine,
 //! which keeps recorded flights reproducible across hosts.
 
+// The Cephes constants are kept exactly as published.
+#![allow(clippy::excessive_precision)]
+
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 const P: [f64; 5] = [

@@ -85,7 +85,13 @@ impl FuselageParams {
         let (sb, cb) = beta.sin_cos();
         let lift_dir = Vec3::new(sa * cb, sa * sb, -ca);
         let force = lift_dir * lift - vhat * drag + Vec3::Y * side;
-        AeroLoads { force, moment: m + self.location.cross(force), alpha, beta, qdyn: q }
+        AeroLoads {
+            force,
+            moment: m + self.location.cross(force),
+            alpha,
+            beta,
+            qdyn: q,
+        }
     }
 }
 
@@ -98,7 +104,11 @@ mod tests {
         let x = Breakpoints::linspace(-std::f64::consts::PI, std::f64::consts::PI, 3).unwrap();
         let y: Vec<f64> = x.values().iter().map(|a| c + slope * a).collect();
         let t = Table1::new(x, y).unwrap();
-        SplitTable { switch_rad: 0.4, high: t.clone(), low: t }
+        SplitTable {
+            switch_rad: 0.4,
+            high: t.clone(),
+            low: t,
+        }
     }
 
     fn fus() -> FuselageParams {

@@ -36,7 +36,11 @@ pub trait InflowModel {
     /// blade azimuth `psi` (from the tail, in the direction of rotation).
     fn local(&self, x: &[f64; MAX_INFLOW_STATES], r: f64, psi: f64) -> f64;
     /// Time derivatives of the states.
-    fn derivatives(&self, x: &[f64; MAX_INFLOW_STATES], inp: &InflowInputs) -> [f64; MAX_INFLOW_STATES];
+    fn derivatives(
+        &self,
+        x: &[f64; MAX_INFLOW_STATES],
+        inp: &InflowInputs,
+    ) -> [f64; MAX_INFLOW_STATES];
     /// Wake skew angle χ = atan(μ / λ) (rad).
     fn wake_skew(&self, x: &[f64; MAX_INFLOW_STATES], inp: &InflowInputs) -> f64 {
         inp.mu.atan2(inp.mu_z + x[0])
@@ -70,7 +74,11 @@ impl UniformMomentum {
     /// Cheeseman–Bennett factor on the induced velocity.
     pub fn ground_factor(&self, inp: &InflowInputs, lambda: f64) -> f64 {
         let z = inp.height_over_radius.max(MIN_GROUND_HEIGHT_OVER_RADIUS);
-        let ratio = if lambda.abs() > 1e-9 { inp.mu / lambda } else { 1e9 };
+        let ratio = if lambda.abs() > 1e-9 {
+            inp.mu / lambda
+        } else {
+            1e9
+        };
         1.0 - self.gef1 / (z * z) / (1.0 + self.gef2 * ratio * ratio)
     }
 
@@ -78,7 +86,11 @@ impl UniformMomentum {
     /// `guess`: the out-of-ground-effect solution times k_G.
     pub fn steady(&self, inp: &InflowInputs, guess: f64) -> f64 {
         let target = inp.ct;
-        let mut li = if guess.is_finite() && guess.abs() > 1e-6 { guess } else { (target.abs() * 0.5).sqrt().copysign(target) };
+        let mut li = if guess.is_finite() && guess.abs() > 1e-6 {
+            guess
+        } else {
+            (target.abs() * 0.5).sqrt().copysign(target)
+        };
         for _ in 0..25 {
             let lam = inp.mu_z + li;
             let s = (inp.mu * inp.mu + lam * lam).sqrt().max(1e-6);
@@ -105,7 +117,11 @@ impl InflowModel for UniformMomentum {
         }
     }
 
-    fn derivatives(&self, x: &[f64; MAX_INFLOW_STATES], inp: &InflowInputs) -> [f64; MAX_INFLOW_STATES] {
+    fn derivatives(
+        &self,
+        x: &[f64; MAX_INFLOW_STATES],
+        inp: &InflowInputs,
+    ) -> [f64; MAX_INFLOW_STATES] {
         let ss = self.steady(inp, x[0]);
         let d0 = (ss - x[0]) / self.time_constant;
         let d1 = match self.skew {
@@ -124,13 +140,22 @@ mod tests {
     use super::*;
 
     fn model() -> UniformMomentum {
-        UniformMomentum { time_constant: 0.01959, gef1: 0.0625, gef2: 1.0, skew: SkewVariation::None }
+        UniformMomentum {
+            time_constant: 0.01959,
+            gef1: 0.0625,
+            gef2: 1.0,
+            skew: SkewVariation::None,
+        }
     }
 
     #[test]
     fn hover_momentum_out_of_ground_effect() {
         let m = model();
-        let inp = InflowInputs { ct: 0.0064, height_over_radius: 1e6, ..Default::default() };
+        let inp = InflowInputs {
+            ct: 0.0064,
+            height_over_radius: 1e6,
+            ..Default::default()
+        };
         let li = m.steady(&inp, 0.05);
         assert!((li - (0.0064f64 / 2.0).sqrt()).abs() < 1e-10);
     }
@@ -138,7 +163,12 @@ mod tests {
     #[test]
     fn glauert_high_speed_limit() {
         let m = model();
-        let inp = InflowInputs { ct: 0.0064, mu: 0.3, height_over_radius: 1e6, ..Default::default() };
+        let inp = InflowInputs {
+            ct: 0.0064,
+            mu: 0.3,
+            height_over_radius: 1e6,
+            ..Default::default()
+        };
         let li = m.steady(&inp, 0.01);
         // λ_i ≈ C_T/(2μ) when μ ≫ λ.
         assert!((li - 0.0064 / 0.6).abs() < 0.002 * 0.0064 / 0.6 + 1e-4);
@@ -149,8 +179,15 @@ mod tests {
     #[test]
     fn ground_effect_reduces_inflow_in_hover() {
         let m = model();
-        let far = InflowInputs { ct: 0.0064, height_over_radius: 100.0, ..Default::default() };
-        let near = InflowInputs { height_over_radius: 1.0, ..far };
+        let far = InflowInputs {
+            ct: 0.0064,
+            height_over_radius: 100.0,
+            ..Default::default()
+        };
+        let near = InflowInputs {
+            height_over_radius: 1.0,
+            ..far
+        };
         let (a, b) = (m.steady(&far, 0.05), m.steady(&near, 0.05));
         assert!((b / a - (1.0 - 0.0625)).abs() < 1e-3, "{}", b / a);
     }

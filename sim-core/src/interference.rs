@@ -29,7 +29,11 @@ impl InterferenceTables {
             q_ratio: Table2::constant(1.0),
             fuselage_downwash: Table2::constant(0.0),
             fuselage_sidewash: Table2::constant(0.0),
-            rotor_wash: [Table2::constant(0.0), Table2::constant(0.0), Table2::constant(0.0)],
+            rotor_wash: [
+                Table2::constant(0.0),
+                Table2::constant(0.0),
+                Table2::constant(0.0),
+            ],
         }
     }
 }
@@ -63,8 +67,11 @@ impl InterferenceTables {
             self.fuselage_downwash.eval(f.alpha, f.beta),
         ) * f.airspeed;
         let [x, y, z] = &self.rotor_wash;
-        let rw = Vec3::new(x.eval(f.wake_skew, f.a1s), y.eval(f.wake_skew, f.a1s), z.eval(f.wake_skew, f.a1s))
-            * f.induced_velocity;
+        let rw = Vec3::new(
+            x.eval(f.wake_skew, f.a1s),
+            y.eval(f.wake_skew, f.a1s),
+            z.eval(f.wake_skew, f.a1s),
+        ) * f.induced_velocity;
         (fus + rw, q)
     }
 }

@@ -16,6 +16,12 @@
 //! println!("pitch {:.2}°", m.euler().1.to_degrees());
 //! ```
 
+// Numeric kernels index several arrays with one loop variable; iterator
+// chains would obscure the equations they mirror.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is used on purpose: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod atmosphere;
 pub mod config;
 pub mod controls;

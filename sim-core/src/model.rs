@@ -23,7 +23,12 @@ pub struct Envelope {
 
 impl Default for Envelope {
     fn default() -> Self {
-        Envelope { max_speed: 1000.0, max_rate: 10.0, max_blade_angle: 1.2, max_inflow: 1.0 }
+        Envelope {
+            max_speed: 1000.0,
+            max_rate: 10.0,
+            max_blade_angle: 1.2,
+            max_inflow: 1.0,
+        }
     }
 }
 
@@ -121,7 +126,11 @@ impl Model {
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot { state: self.state, frame: self.frame, trim: self.params.trim }
+        Snapshot {
+            state: self.state,
+            frame: self.frame,
+            trim: self.params.trim,
+        }
     }
     pub fn restore(&mut self, s: &Snapshot) {
         self.state = s.state;
@@ -139,7 +148,10 @@ impl Model {
         }
         self.dt = self.params.dt();
         let next = rk4(&self.params, &self.state, u, self.mode, self.dt);
-        let next = StateVector { time: (self.frame + 1) as f64 * self.dt, ..normalise(next) };
+        let next = StateVector {
+            time: (self.frame + 1) as f64 * self.dt,
+            ..normalise(next)
+        };
         check_envelope(&self.params, &next, &self.envelope)?;
         self.state = next;
         self.frame += 1;
@@ -199,17 +211,28 @@ fn normalise(mut s: StateVector) -> StateVector {
 }
 
 fn check_envelope(p: &Params, s: &StateVector, env: &Envelope) -> Result<(), StepError> {
-    let fail = |reason: String| Err(StepError::Diverged { time_s: s.time, reason });
+    let fail = |reason: String| {
+        Err(StepError::Diverged {
+            time_s: s.time,
+            reason,
+        })
+    };
     if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
         return fail(format!("state `{}` is not finite", StateVector::name(i)));
     }
     let v = s.velocity_body().norm();
     if v > env.max_speed {
-        return fail(format!("airspeed {v:.0} ft/s exceeds {:.0} ft/s", env.max_speed));
+        return fail(format!(
+            "airspeed {v:.0} ft/s exceeds {:.0} ft/s",
+            env.max_speed
+        ));
     }
     let w = s.rates_body().norm();
     if w > env.max_rate {
-        return fail(format!("body rate {w:.2} rad/s exceeds {:.2} rad/s", env.max_rate));
+        return fail(format!(
+            "body rate {w:.2} rad/s exceeds {:.2} rad/s",
+            env.max_rate
+        ));
     }
     for i in 0..p.rotor.blades {
         for (k, what) in [(0, "flap"), (1, "lag")] {
@@ -225,7 +248,10 @@ fn check_envelope(p: &Params, s: &StateVector, env: &Envelope) -> Result<(), Ste
         }
     }
     if s.x[INFLOW].abs() > env.max_inflow {
-        return fail(format!("inflow ratio {:.3} exceeds {}", s.x[INFLOW], env.max_inflow));
+        return fail(format!(
+            "inflow ratio {:.3} exceeds {}",
+            s.x[INFLOW], env.max_inflow
+        ));
     }
     Ok(())
 }

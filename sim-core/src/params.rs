@@ -35,7 +35,12 @@ pub struct Physics {
 
 impl Default for Physics {
     fn default() -> Self {
-        Physics { rotor_aero: true, airframe_aero: true, gravity: true, lag_damper: true }
+        Physics {
+            rotor_aero: true,
+            airframe_aero: true,
+            gravity: true,
+            lag_damper: true,
+        }
     }
 }
 
@@ -51,7 +56,9 @@ pub struct Interference {
 impl Interference {
     /// True when any component's rotor-wash tables vary with flapping.
     pub fn needs_flapping(&self) -> bool {
-        [&self.fuselage, &self.htail, &self.vtail, &self.tail_rotor].iter().any(|t| t.needs_flapping())
+        [&self.fuselage, &self.htail, &self.vtail, &self.tail_rotor]
+            .iter()
+            .any(|t| t.needs_flapping())
     }
 }
 

@@ -60,13 +60,19 @@ impl Reader<'_> {
     /// The value in `unit` (converting deg→rad, in→ft, kt→ft/s, rpm→rad/s).
     pub fn get(&self, q: &Quantity, field: &str, unit: &str) -> Result<f64, ConfigError> {
         let k = factor(&q.unit, unit).ok_or_else(|| {
-            self.err(field, format!("unit `{}` is not a unit of `{}` here", q.unit, unit))
+            self.err(
+                field,
+                format!("unit `{}` is not a unit of `{}` here", q.unit, unit),
+            )
         })?;
         if !q.value.is_finite() {
             return Err(self.err(field, "value is not a finite number"));
         }
         if q.source.trim().is_empty() {
-            return Err(self.err(field, "every value needs a `source` (thesis file or supplement row)"));
+            return Err(self.err(
+                field,
+                "every value needs a `source` (thesis file or supplement row)",
+            ));
         }
         Ok(q.value * k)
     }
@@ -95,17 +101,27 @@ impl Reader<'_> {
     pub fn count(&self, q: &Quantity, field: &str, min: usize) -> Result<usize, ConfigError> {
         let v = self.get(q, field, "count")?;
         if v.fract() != 0.0 || v < min as f64 || v > 64.0 {
-            return Err(self.err(field, format!("must be a whole number from {min} to 64, found {v}")));
+            return Err(self.err(
+                field,
+                format!("must be a whole number from {min} to 64, found {v}"),
+            ));
         }
         Ok(v as usize)
     }
 
     /// Breakpoints in `unit`, checking that start/end/step/count agree.
     pub fn axis(&self, a: &Axis, field: &str, unit: &str) -> Result<Breakpoints, ConfigError> {
-        let k = factor(&a.unit, unit)
-            .ok_or_else(|| self.err(field, format!("unit `{}` is not a unit of `{}`", a.unit, unit)))?;
+        let k = factor(&a.unit, unit).ok_or_else(|| {
+            self.err(
+                field,
+                format!("unit `{}` is not a unit of `{}`", a.unit, unit),
+            )
+        })?;
         if a.count < 2 || !(a.step > 0.0) {
-            return Err(self.err(field, "needs count ≥ 2 and a positive step (breakpoints must increase)"));
+            return Err(self.err(
+                field,
+                "needs count ≥ 2 and a positive step (breakpoints must increase)",
+            ));
         }
         let span = a.step * (a.count - 1) as f64;
         if ((a.end - a.start) - span).abs() > 1e-9 * span.max(1.0) {
@@ -121,20 +137,40 @@ impl Reader<'_> {
                 ),
             ));
         }
-        Breakpoints::linspace(a.start * k, a.end * k, a.count).map_err(|e| self.err(field, e.to_string()))
+        Breakpoints::linspace(a.start * k, a.end * k, a.count)
+            .map_err(|e| self.err(field, e.to_string()))
     }
 
     /// Explicit breakpoints in `unit`.
-    pub fn breakpoints(&self, v: &[f64], given_unit: &str, field: &str, unit: &str) -> Result<Breakpoints, ConfigError> {
-        let k = factor(given_unit, unit)
-            .ok_or_else(|| self.err(field, format!("unit `{given_unit}` is not a unit of `{unit}`")))?;
-        Breakpoints::new(v.iter().map(|x| x * k).collect()).map_err(|e| self.err(field, e.to_string()))
+    pub fn breakpoints(
+        &self,
+        v: &[f64],
+        given_unit: &str,
+        field: &str,
+        unit: &str,
+    ) -> Result<Breakpoints, ConfigError> {
+        let k = factor(given_unit, unit).ok_or_else(|| {
+            self.err(
+                field,
+                format!("unit `{given_unit}` is not a unit of `{unit}`"),
+            )
+        })?;
+        Breakpoints::new(v.iter().map(|x| x * k).collect())
+            .map_err(|e| self.err(field, e.to_string()))
     }
 
     /// A value list whose length must equal `n`.
-    pub fn values<'v>(&self, v: &'v [f64], n: usize, field: &str) -> Result<&'v [f64], ConfigError> {
+    pub fn values<'v>(
+        &self,
+        v: &'v [f64],
+        n: usize,
+        field: &str,
+    ) -> Result<&'v [f64], ConfigError> {
         if v.len() != n {
-            return Err(self.err(field, format!("has {} values but its breakpoints need {n}", v.len())));
+            return Err(self.err(
+                field,
+                format!("has {} values but its breakpoints need {n}", v.len()),
+            ));
         }
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             return Err(self.err(field, format!("entry {i} is not a finite number")));
@@ -148,25 +184,50 @@ mod tests {
     use super::*;
 
     fn q(value: f64, unit: &str) -> Quantity {
-        Quantity { value, unit: unit.into(), source: "test".into(), original: None, note: None }
+        Quantity {
+            value,
+            unit: unit.into(),
+            source: "test".into(),
+            original: None,
+            note: None,
+        }
     }
 
     #[test]
     fn converts_and_names_field_on_error() {
-        let r = Reader { file: Path::new("x.toml") };
-        assert!((r.get(&q(180.0, "deg"), "a", "rad").unwrap() - std::f64::consts::PI).abs() < 1e-12);
+        let r = Reader {
+            file: Path::new("x.toml"),
+        };
+        assert!(
+            (r.get(&q(180.0, "deg"), "a", "rad").unwrap() - std::f64::consts::PI).abs() < 1e-12
+        );
         let e = r.get(&q(1.0, "kg"), "vehicle.mass", "slug").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("x.toml") && msg.contains("vehicle.mass") && msg.contains("kg"), "{msg}");
+        assert!(
+            msg.contains("x.toml") && msg.contains("vehicle.mass") && msg.contains("kg"),
+            "{msg}"
+        );
         assert!(r.positive(&q(-3.0, "slug"), "m", "slug").is_err());
     }
 
     #[test]
     fn axis_must_be_consistent() {
-        let r = Reader { file: Path::new("x.toml") };
-        let good = Axis { start: -30.0, end: 30.0, step: 2.5, count: 25, unit: "deg".into() };
+        let r = Reader {
+            file: Path::new("x.toml"),
+        };
+        let good = Axis {
+            start: -30.0,
+            end: 30.0,
+            step: 2.5,
+            count: 25,
+            unit: "deg".into(),
+        };
         assert_eq!(r.axis(&good, "a", "rad").unwrap().len(), 25);
         let bad = Axis { count: 24, ..good };
-        assert!(r.axis(&bad, "a", "rad").unwrap_err().to_string().contains("does not reach"));
+        assert!(r
+            .axis(&bad, "a", "rad")
+            .unwrap_err()
+            .to_string()
+            .contains("does not reach"));
     }
 }

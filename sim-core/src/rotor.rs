@@ -107,7 +107,13 @@ impl BladeLayout {
             })
             .collect();
         let spar_len = r0 - e;
-        let strip = |s: f64, w: f64| (s, self.mass_per_length * w, self.mass_per_length * w * w * w / 12.0);
+        let strip = |s: f64, w: f64| {
+            (
+                s,
+                self.mass_per_length * w,
+                self.mass_per_length * w * w * w / 12.0,
+            )
+        };
         let mut points = vec![strip(0.5 * spar_len, spar_len)];
         points.extend(segments.iter().map(|g| strip(g.s, g.width)));
         (segments, points)
@@ -116,7 +122,11 @@ impl BladeLayout {
 
 impl BladeMass {
     pub fn from_points(points: &[(f64, f64, f64)]) -> Self {
-        let mut m = BladeMass { mass: 0.0, s1: 0.0, s2: 0.0 };
+        let mut m = BladeMass {
+            mass: 0.0,
+            s1: 0.0,
+            s2: 0.0,
+        };
         for &(s, dm, di) in points {
             m.mass += dm;
             m.s1 += dm * s;
@@ -188,6 +198,8 @@ mod tests {
         // Only the tip strip loses lift, by the share of it outboard of 0.97 R.
         assert!(seg[..4].iter().all(|g| g.lift_factor == 1.0));
         let last = seg[4];
-        assert!((last.lift_factor - (0.97 * 30.0 - (30.0 - last.width)) / last.width).abs() < 1e-12);
+        assert!(
+            (last.lift_factor - (0.97 * 30.0 - (30.0 - last.width)) / last.width).abs() < 1e-12
+        );
     }
 }

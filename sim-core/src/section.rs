@@ -33,7 +33,11 @@ pub struct SectionTables {
 
 impl From<[f64; 3]> for Coeffs {
     fn from(c: [f64; 3]) -> Coeffs {
-        Coeffs { cl: c[0], cd: c[1], cm: c[2] }
+        Coeffs {
+            cl: c[0],
+            cd: c[1],
+            cm: c[2],
+        }
     }
 }
 
@@ -47,7 +51,15 @@ impl SectionTables {
         low_alpha: Breakpoints,
         low: Vec<[f64; 3]>,
     ) -> Self {
-        let mut t = SectionTables { switch_rad, high_alpha, high_mach, high, flat: false, low_alpha, low };
+        let mut t = SectionTables {
+            switch_rad,
+            high_alpha,
+            high_mach,
+            high,
+            flat: false,
+            low_alpha,
+            low,
+        };
         t.flat = t.mach_flat();
         t
     }
@@ -56,13 +68,19 @@ impl SectionTables {
     /// (as in all of PSH's tables): the Mach interpolation can be skipped.
     pub fn mach_flat(&self) -> bool {
         let nm = self.high_mach.len();
-        self.high.chunks(nm).all(|row| row.iter().all(|c| c == &row[0]))
+        self.high
+            .chunks(nm)
+            .all(|row| row.iter().all(|c| c == &row[0]))
     }
 }
 
 #[inline]
 fn lerp3(a: [f64; 3], b: [f64; 3], f: f64) -> [f64; 3] {
-    [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])]
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+    ]
 }
 
 impl SectionTables {
@@ -79,13 +97,21 @@ impl SectionTables {
             }
             let (j, g) = self.high_mach.locate(mach);
             let lo = lerp3(self.high[i * nm + j], self.high[i * nm + j + 1], g);
-            let hi = lerp3(self.high[(i + 1) * nm + j], self.high[(i + 1) * nm + j + 1], g);
+            let hi = lerp3(
+                self.high[(i + 1) * nm + j],
+                self.high[(i + 1) * nm + j + 1],
+                g,
+            );
             lerp3(lo, hi, f)
         } else {
             let (i, f) = self.low_alpha.locate(a);
             lerp3(self.low[i], self.low[i + 1], f)
         };
-        Coeffs { cl: c[0], cd: c[1], cm: c[2] }
+        Coeffs {
+            cl: c[0],
+            cd: c[1],
+            cm: c[2],
+        }
     }
 }
 
@@ -130,6 +156,7 @@ pub struct SectionLoad {
 /// lift at +90° to it (rotating the wind direction (d_y, d_z) to (d_z, −d_y)),
 /// so positive c_l pushes the section up for flow from ahead.
 #[inline]
+#[allow(clippy::too_many_arguments)] // flat scalars keep the hot path register-friendly
 pub fn section_load(
     tables: &SectionTables,
     wy: f64,
@@ -176,7 +203,11 @@ mod tests {
             .flat_map(|&a| [[6.0 * a, 0.01, 0.0], [6.0 * a, 0.01, 0.0]])
             .collect();
         let la = Breakpoints::linspace(-std::f64::consts::PI, std::f64::consts::PI, 73).unwrap();
-        let low = la.values().iter().map(|&a| [(2.0 * a).sin(), 1.0 - (2.0 * a).cos(), 0.0]).collect();
+        let low = la
+            .values()
+            .iter()
+            .map(|&a| [(2.0 * a).sin(), 1.0 - (2.0 * a).cos(), 0.0])
+            .collect();
         SectionTables::new(30f64.to_radians(), ha, hm, high, la, low)
     }
 

@@ -42,6 +42,12 @@ impl SurfaceParams {
         let force = self.surface_from_body.tmul_vec(f_surf);
         let m_surf = Vec3::new(s.mx * self.span, 0.0, 0.0);
         let moment = self.surface_from_body.tmul_vec(m_surf) + self.location.cross(force);
-        AeroLoads { force, moment, alpha: s.alpha, beta: 0.0, qdyn: s.qdyn }
+        AeroLoads {
+            force,
+            moment,
+            alpha: s.alpha,
+            beta: 0.0,
+            qdyn: s.qdyn,
+        }
     }
 }

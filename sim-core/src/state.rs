@@ -57,7 +57,12 @@ impl StateVector {
     }
     #[inline]
     pub fn quat(&self) -> Quat {
-        Quat { w: self.x[QUAT], x: self.x[QUAT + 1], y: self.x[QUAT + 2], z: self.x[QUAT + 3] }
+        Quat {
+            w: self.x[QUAT],
+            x: self.x[QUAT + 1],
+            y: self.x[QUAT + 2],
+            z: self.x[QUAT + 3],
+        }
     }
     #[inline]
     pub fn set_quat(&mut self, q: Quat) {
@@ -93,15 +98,33 @@ impl StateVector {
     /// Name of state slot `i`, for error messages and linear-model output.
     pub fn name(i: usize) -> String {
         const FIXED: [&str; 20] = [
-            "north_ft", "east_ft", "down_ft", "q0", "q1", "q2", "q3", "u_fps", "v_fps", "w_fps", "p_rps",
-            "q_rps", "r_rps", "azimuth_rad", "rotor_speed_rps", "inflow0", "inflow1", "inflow2",
-            "yaw_filter", "yaw_filter_rate",
+            "north_ft",
+            "east_ft",
+            "down_ft",
+            "q0",
+            "q1",
+            "q2",
+            "q3",
+            "u_fps",
+            "v_fps",
+            "w_fps",
+            "p_rps",
+            "q_rps",
+            "r_rps",
+            "azimuth_rad",
+            "rotor_speed_rps",
+            "inflow0",
+            "inflow1",
+            "inflow2",
+            "yaw_filter",
+            "yaw_filter_rate",
         ];
         if i < BLADES {
             FIXED[i].to_string()
         } else {
             let b = (i - BLADES) / PER_BLADE + 1;
-            let k = ["flap_rad", "lag_rad", "flap_rate_rps", "lag_rate_rps"][(i - BLADES) % PER_BLADE];
+            let k =
+                ["flap_rad", "lag_rad", "flap_rate_rps", "lag_rate_rps"][(i - BLADES) % PER_BLADE];
             format!("blade{b}_{k}")
         }
     }

@@ -21,7 +21,11 @@ impl Breakpoints {
         }
         for (i, w) in x.windows(2).enumerate() {
             if !(w[1] > w[0]) || !w[0].is_finite() || !w[1].is_finite() {
-                return Err(TableError::NotIncreasing { index: i + 1, prev: w[0], value: w[1] });
+                return Err(TableError::NotIncreasing {
+                    index: i + 1,
+                    prev: w[0],
+                    value: w[1],
+                });
             }
         }
         let dx = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
@@ -76,8 +80,15 @@ impl Breakpoints {
                 (i, (u - i as f64).clamp(0.0, 1.0))
             }
             None => {
-                let i = self.x.partition_point(|&b| b <= v).saturating_sub(1).min(n - 2);
-                (i, ((v - self.x[i]) / (self.x[i + 1] - self.x[i])).clamp(0.0, 1.0))
+                let i = self
+                    .x
+                    .partition_point(|&b| b <= v)
+                    .saturating_sub(1)
+                    .min(n - 2);
+                (
+                    i,
+                    ((v - self.x[i]) / (self.x[i + 1] - self.x[i])).clamp(0.0, 1.0),
+                )
             }
         }
     }
@@ -93,7 +104,10 @@ pub struct Table1 {
 impl Table1 {
     pub fn new(x: Breakpoints, y: Vec<f64>) -> Result<Self, TableError> {
         if y.len() != x.len() {
-            return Err(TableError::SizeMismatch { expected: x.len(), found: y.len() });
+            return Err(TableError::SizeMismatch {
+                expected: x.len(),
+                found: y.len(),
+            });
         }
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
             return Err(TableError::NotFinite { index: i });
@@ -122,7 +136,10 @@ impl Table2 {
     pub fn new(x: Breakpoints, y: Breakpoints, z: Vec<f64>) -> Result<Self, TableError> {
         let n = x.len() * y.len();
         if z.len() != n {
-            return Err(TableError::SizeMismatch { expected: n, found: z.len() });
+            return Err(TableError::SizeMismatch {
+                expected: n,
+                found: z.len(),
+            });
         }
         if let Some(i) = z.iter().position(|v| !v.is_finite()) {
             return Err(TableError::NotFinite { index: i });
@@ -136,8 +153,16 @@ impl Table2 {
     }
     /// A table that is `value` everywhere (used for absent interference data).
     pub fn constant(value: f64) -> Self {
-        let bp = || Breakpoints { x: vec![-1.0, 1.0], uniform: Some((-1.0, 0.5)) };
-        Table2 { x: bp(), y: bp(), z: vec![value; 4], constant: Some(value) }
+        let bp = || Breakpoints {
+            x: vec![-1.0, 1.0],
+            uniform: Some((-1.0, 0.5)),
+        };
+        Table2 {
+            x: bp(),
+            y: bp(),
+            z: vec![value; 4],
+            constant: Some(value),
+        }
     }
     #[inline]
     pub fn eval(&self, u: f64, v: f64) -> f64 {
@@ -161,7 +186,10 @@ impl Table2 {
 /// of `(xi, yi)` at each `x`, extrapolating linearly from the end segments.
 pub fn odli(x: &[f64], xi: &Breakpoints, yi: &[f64]) -> Result<Vec<f64>, TableError> {
     if yi.len() != xi.len() {
-        return Err(TableError::SizeMismatch { expected: xi.len(), found: yi.len() });
+        return Err(TableError::SizeMismatch {
+            expected: xi.len(),
+            found: yi.len(),
+        });
     }
     let b = xi.values();
     let n = b.len();
@@ -223,7 +251,10 @@ mod tests {
         ));
         assert!(matches!(
             Table1::new(bp(&[0.0, 1.0]), vec![1.0]),
-            Err(TableError::SizeMismatch { expected: 2, found: 1 })
+            Err(TableError::SizeMismatch {
+                expected: 2,
+                found: 1
+            })
         ));
     }
 
@@ -245,7 +276,9 @@ mod tests {
         // Thesis c_wfaero.exc: D/q at 20° and 25° is 27.0 and 32.5 ft²; odli
         // carries that slope (1.1 ft²/deg) out to 90°.
         let xi = Breakpoints::linspace(-25.0, 25.0, 11).unwrap();
-        let cdw1 = [30.0, 25.0, 22.5, 20.0, 18.0, 17.5, 18.5, 21.0, 23.5, 27.0, 32.5];
+        let cdw1 = [
+            30.0, 25.0, 22.5, 20.0, 18.0, 17.5, 18.5, 21.0, 23.5, 27.0, 32.5,
+        ];
         let out = odli(&[-90.0, 0.0, 2.5, 90.0], &xi, &cdw1).unwrap();
         assert!((out[0] - (30.0 + 65.0)).abs() < 1e-12); // slope -1 per deg below -20°
         assert!((out[1] - 17.5).abs() < 1e-12);

@@ -75,7 +75,7 @@ impl TailRotorParams {
         let ct_of = |lam: f64| (a1 * theta + a2 * self.twist - a3 * lam) / den;
         // Newton on g(λi) = 2λi√(μ²+λ²) − C_T(λ).
         let c0 = ct_of(mu_z);
-        let mut li = (c0.abs() * 0.5).sqrt().copysign(c0).max(-0.2).min(0.2);
+        let mut li = (c0.abs() * 0.5).sqrt().copysign(c0).clamp(-0.2, 0.2);
         for _ in 0..30 {
             let lam = mu_z + li;
             let s = (mu * mu + lam * lam).sqrt().max(1e-6);
@@ -101,7 +101,15 @@ impl TailRotorParams {
         let axis = self.rotor_from_body.tmul_vec(Vec3::Z);
         let force = axis * thrust;
         let moment = self.location.cross(force) - axis * (self.rotation_sign * torque);
-        TailRotorLoads { force, moment, thrust, torque, power: torque * self.omega, inflow_ratio: lam, mu }
+        TailRotorLoads {
+            force,
+            moment,
+            thrust,
+            torque,
+            power: torque * self.omega,
+            inflow_ratio: lam,
+            mu,
+        }
     }
 }
 
@@ -144,12 +152,20 @@ mod tests {
         let area = std::f64::consts::PI * 6.5f64.powi(2);
         let vi = (l.thrust / (2.0 * 0.002377 * area)).sqrt();
         assert!(l.thrust > 500.0);
-        assert!((l.inflow_ratio * 650.0 - vi).abs() < 1e-6 * vi, "{} vs {vi}", l.inflow_ratio * 650.0);
+        assert!(
+            (l.inflow_ratio * 650.0 - vi).abs() < 1e-6 * vi,
+            "{} vs {vi}",
+            l.inflow_ratio * 650.0
+        );
         // Closed-form C_T check with the converged λ.
         let s = t.solidity();
         let b: f64 = 0.92;
-        let ct = 0.5 * s * 5.73 * (12f64.to_radians() * b.powi(3) / 3.0 - 5f64.to_radians() * b.powi(4) / 4.0
-            - l.inflow_ratio * b * b / 2.0);
+        let ct = 0.5
+            * s
+            * 5.73
+            * (12f64.to_radians() * b.powi(3) / 3.0
+                - 5f64.to_radians() * b.powi(4) / 4.0
+                - l.inflow_ratio * b * b / 2.0);
         assert!((l.thrust - ct * 0.002377 * area * 650.0f64.powi(2)).abs() < 1e-6 * l.thrust);
     }
 

@@ -24,7 +24,10 @@ fn tumbling(steps_per_rev: usize) -> Model {
     // with 10,000 the undamped lag modes and the light-in-roll body coalesce
     // into a mechanical instability; with 100,000 gyroscopic nutation of the
     // body reaches 440 rad/s. Each is physics, not drift, so avoid them here.)
-    p.drivetrain = Drivetrain::FreeWheel { engine_torque: 0.0, inertia: 1_000.0 };
+    p.drivetrain = Drivetrain::FreeWheel {
+        engine_torque: 0.0,
+        inertia: 1_000.0,
+    };
     p.steps_per_rev = steps_per_rev;
     let mut m = Model::new(p);
     let mut s = *m.state();
@@ -59,7 +62,9 @@ fn energy_and_momentum_are_conserved_over_10s() {
     // RK4's truncation error is the only source of drift (the next test shows
     // it falls as h⁴). At 96 steps/rev (dt = 3.0 ms) all three are < 1e-6.
     let (de, dh, dp) = drift(96);
-    eprintln!("96 steps/rev, 10 s: energy {de:.2e}, angular momentum {dh:.2e}, linear momentum {dp:.2e}");
+    eprintln!(
+        "96 steps/rev, 10 s: energy {de:.2e}, angular momentum {dh:.2e}, linear momentum {dp:.2e}"
+    );
     assert!(de < 1e-6, "energy drift {de:.3e}");
     assert!(dh < 1e-6, "angular momentum drift {dh:.3e}");
     assert!(dp < 1e-6, "linear momentum drift {dp:.3e}");
@@ -82,7 +87,10 @@ fn integrator_error_falls_at_fourth_order() {
     // Halving the step should cut RK4's energy error by about 2⁴ = 16.
     let (coarse, _, _) = drift(24);
     let (fine, _, _) = drift(48);
-    eprintln!("energy drift: 24/rev {coarse:.3e}, 48/rev {fine:.3e}, ratio {:.1}", coarse / fine);
+    eprintln!(
+        "energy drift: 24/rev {coarse:.3e}, 48/rev {fine:.3e}, ratio {:.1}",
+        coarse / fine
+    );
     assert!(coarse / fine > 10.0, "ratio {}", coarse / fine);
 }
 
@@ -103,7 +111,10 @@ fn free_fall_accelerates_at_g() {
     let dz = m.state().position_ned().z + m.params().initial.altitude;
     assert!((w - g * t).abs() < 1e-9 * g * t, "w {w} vs {}", g * t);
     assert!((dz - 0.5 * g * t * t).abs() < 1e-9 * g * t * t, "drop {dz}");
-    assert!(m.state().flap(0).abs() < 1e-12, "blades stay put in free fall");
+    assert!(
+        m.state().flap(0).abs() < 1e-12,
+        "blades stay put in free fall"
+    );
 }
 
 #[test]
@@ -113,7 +124,11 @@ fn steady_rates_give_eulers_gyroscopic_moments() {
     let mut p = psh();
     vacuum(&mut p);
     let ib = 1e-9;
-    p.rotor.mass = sim_core::rotor::BladeMass { mass: ib, s1: ib, s2: ib };
+    p.rotor.mass = sim_core::rotor::BladeMass {
+        mass: ib,
+        s1: ib,
+        s2: ib,
+    };
     p.inertia = Mat3::from_rows(
         Vec3::new(5000.0, 300.0, -1200.0),
         Vec3::new(300.0, 40000.0, 500.0),
@@ -129,5 +144,8 @@ fn steady_rates_give_eulers_gyroscopic_moments() {
     let torque = -w.cross(p.inertia.mul_vec(w));
     let lhs = p.inertia.mul_vec(o.body_ang_accel);
     eprintln!("I·dω/dt = {lhs:?}, −ω×Iω = {torque:?}");
-    assert!((lhs - torque).norm() < 1e-6 * torque.norm(), "{lhs:?} vs {torque:?}");
+    assert!(
+        (lhs - torque).norm() < 1e-6 * torque.norm(),
+        "{lhs:?} vs {torque:?}"
+    );
 }

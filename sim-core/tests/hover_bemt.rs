@@ -14,7 +14,12 @@ use sim_core::{BodyMode, Model, Params, Stick};
 /// Stick (inches) for collective `theta0` and zero cyclic.
 fn stick_for(p: &Params, theta0: f64) -> Stick {
     let inv = |r: &sim_core::controls::AxisRig, v: f64| (v - r.bias) / r.gain;
-    Stick { lat: inv(&p.rigging.lat, 0.0), lon: inv(&p.rigging.lon, 0.0), col: inv(&p.rigging.col, theta0), ped: 0.0 }
+    Stick {
+        lat: inv(&p.rigging.lat, 0.0),
+        lon: inv(&p.rigging.lon, 0.0),
+        col: inv(&p.rigging.col, theta0),
+        ped: 0.0,
+    }
 }
 
 /// Thrust (lb) and torque (ft·lb) from annulus BEMT, or with `uniform`
@@ -45,20 +50,34 @@ fn bemt(p: &Params, theta0: f64, rho: f64, uniform: bool, fine: bool) -> (f64, f
 fn strips(p: &Params, fine: bool) -> Vec<(f64, f64, f64)> {
     let r = &p.rotor;
     if !fine {
-        return r.segments.iter().map(|g| (g.r, g.width, g.lift_factor)).collect();
+        return r
+            .segments
+            .iter()
+            .map(|g| (g.r, g.width, g.lift_factor))
+            .collect();
     }
     let n = 400;
     let dr = (r.radius - r.root_cutout) / n as f64;
     (0..n)
         .map(|k| {
             let x = r.root_cutout + (k as f64 + 0.5) * dr;
-            (x, dr, ((0.97 * r.radius - (x - 0.5 * dr)) / dr).clamp(0.0, 1.0))
+            (
+                x,
+                dr,
+                ((0.97 * r.radius - (x - 0.5 * dr)) / dr).clamp(0.0, 1.0),
+            )
         })
         .collect()
 }
 
 /// Blade-element thrust and torque over `strips` for induced velocity `vi`.
-fn blade_loads(p: &Params, strips: &[(f64, f64, f64)], theta0: f64, rho: f64, vi: f64) -> (f64, f64) {
+fn blade_loads(
+    p: &Params,
+    strips: &[(f64, f64, f64)],
+    theta0: f64,
+    rho: f64,
+    vi: f64,
+) -> (f64, f64) {
     strips.iter().fold((0.0, 0.0), |(t, q), &(x, dr, f)| {
         let (dt, dq) = element(p, theta0, rho, x, dr, f, vi);
         (t + dt, q + dq)
@@ -74,7 +93,10 @@ fn element(p: &Params, theta0: f64, rho: f64, x: f64, dr: f64, f_tip: f64, vi: f
     let c = r.airfoil.coeffs(theta - phi, 0.0);
     let q_dyn = 0.5 * rho * (ut * ut + up * up) * r.chord * dr * r.blades as f64;
     let cl = c.cl * f_tip;
-    (q_dyn * (cl * phi.cos() - c.cd * phi.sin()), q_dyn * (cl * phi.sin() + c.cd * phi.cos()) * x)
+    (
+        q_dyn * (cl * phi.cos() - c.cd * phi.sin()),
+        q_dyn * (cl * phi.sin() + c.cd * phi.cos()) * x,
+    )
 }
 
 fn annulus(p: &Params, strips: &[(f64, f64, f64)], theta0: f64, rho: f64) -> (f64, f64) {
@@ -146,16 +168,27 @@ fn hover_thrust_and_torque_agree_with_bemt_within_2_percent() {
         // The check of the dynamic model: BEMT for the same blade and the
         // same (uniform momentum) inflow assumption, within 2 %.
         for (name, model, reference) in [("thrust", tm, tu), ("torque", qs, qu)] {
-            assert!((model / reference - 1.0).abs() < 0.02, "{name} {model:.0} vs BEMT {reference:.0} at {deg}°");
+            assert!(
+                (model / reference - 1.0).abs() < 0.02,
+                "{name} {model:.0} vs BEMT {reference:.0} at {deg}°"
+            );
         }
         // What the thesis's uniform inflow and five strips cost against
         // annulus BEMT: reported above, bounded here so it cannot grow.
-        for (name, model, reference, band) in
-            [("thrust", tm, ta, 0.03), ("torque", qs, qa5, 0.04), ("thrust", tm, tf, 0.04), ("torque", qs, qf, 0.06)]
-        {
-            assert!((model / reference - 1.0).abs() < band, "{name} {model:.0} vs annulus BEMT {reference:.0} at {deg}°");
+        for (name, model, reference, band) in [
+            ("thrust", tm, ta, 0.03),
+            ("torque", qs, qa5, 0.04),
+            ("thrust", tm, tf, 0.04),
+            ("torque", qs, qf, 0.06),
+        ] {
+            assert!(
+                (model / reference - 1.0).abs() < band,
+                "{name} {model:.0} vs annulus BEMT {reference:.0} at {deg}°"
+            );
         }
-        assert!((qs / qa - 1.0).abs() < 0.002, "steady shaft torque equals aero torque");
+        assert!(
+            (qs / qa - 1.0).abs() < 0.002,
+            "steady shaft torque equals aero torque"
+        );
     }
 }
-

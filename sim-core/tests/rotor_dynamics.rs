@@ -35,8 +35,14 @@ fn flap_frequency_matches_uniform_blade_formula() {
     let nu = frequency(&t, &y) / omega;
     let expected = (1.0 + uniform_blade_nu2(0.05)).sqrt();
     eprintln!("flap: measured {nu:.5}/rev, uniform-blade formula {expected:.5}/rev");
-    assert!((nu / expected - 1.0).abs() < 0.005, "flap {nu:.5}/rev vs {expected:.5}/rev");
-    assert!((nu - 1.04).abs() < 0.005, "flap {nu:.4}/rev, thesis supplement 1.04");
+    assert!(
+        (nu / expected - 1.0).abs() < 0.005,
+        "flap {nu:.5}/rev vs {expected:.5}/rev"
+    );
+    assert!(
+        (nu - 1.04).abs() < 0.005,
+        "flap {nu:.4}/rev, thesis supplement 1.04"
+    );
 }
 
 #[test]
@@ -50,7 +56,10 @@ fn lag_frequency_matches_uniform_blade_formula() {
     let nu = frequency(&t, &y) / omega;
     let expected = uniform_blade_nu2(0.05).sqrt();
     eprintln!("lag: measured {nu:.5}/rev, uniform-blade formula {expected:.5}/rev");
-    assert!((nu / expected - 1.0).abs() < 0.005, "lag {nu:.5}/rev vs {expected:.5}/rev");
+    assert!(
+        (nu / expected - 1.0).abs() < 0.005,
+        "lag {nu:.5}/rev vs {expected:.5}/rev"
+    );
 }
 
 #[test]
@@ -75,17 +84,28 @@ fn lag_damper_gives_the_predicted_decay() {
     let delta = (peaks[0].1 / peaks[peaks.len() - 1].1).ln() / cycles;
     let measured = delta / (std::f64::consts::TAU.powi(2) + delta * delta).sqrt();
     eprintln!("lag damping ratio: measured {measured:.5}, predicted {zeta:.5}");
-    assert!((measured / zeta - 1.0).abs() < 0.03, "damping ratio {measured:.4} vs {zeta:.4}");
+    assert!(
+        (measured / zeta - 1.0).abs() < 0.03,
+        "damping ratio {measured:.4} vs {zeta:.4}"
+    );
 }
 
 #[test]
 fn lock_number_and_blade_weight_from_config() {
     let p = psh();
     let gamma = p.rotor.lock_number(sim_core::atmosphere::RHO_SL, 6.0);
-    eprintln!("Lock number {gamma:.3}, blade {:.1} lb, I_beta {:.1} slug ft2", p.rotor.mass.mass * p.gravity, p.rotor.mass.s2);
+    eprintln!(
+        "Lock number {gamma:.3}, blade {:.1} lb, I_beta {:.1} slug ft2",
+        p.rotor.mass.mass * p.gravity,
+        p.rotor.mass.s2
+    );
     assert!((gamma - 8.1).abs() <= 0.2, "Lock number {gamma:.3}");
     let weight = p.rotor.mass.mass * p.gravity;
     assert!((weight - 341.0).abs() < 2.0, "blade weight {weight:.1} lb");
     // Flap inertia about the hinge ≈ 2,870 slug·ft² (supplement).
-    assert!((p.rotor.mass.s2 - 2870.0).abs() < 5.0, "I_beta {:.1}", p.rotor.mass.s2);
+    assert!(
+        (p.rotor.mass.s2 - 2870.0).abs() < 5.0,
+        "I_beta {:.1}",
+        p.rotor.mass.s2
+    );
 }

@@ -67,7 +67,7 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
             let r = m.step(&u);
             samples.push(s.elapsed().as_secs_f64() * 1e6);
             steps += 1;
-            if r.is_err() || m.frame() % a.reset_every.max(1) == 0 {
+            if r.is_err() || m.frame().is_multiple_of(a.reset_every.max(1)) {
                 m.restore(&start);
                 resets += 1;
             }

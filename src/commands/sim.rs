@@ -39,7 +39,10 @@ pub struct SimSummary {
 
 pub fn run(a: &SimArgs) -> Result<SimSummary> {
     if !(a.duration.is_finite() && a.duration > 0.0) {
-        bail!("--duration must be a positive number of seconds, got {}", a.duration);
+        bail!(
+            "--duration must be a positive number of seconds, got {}",
+            a.duration
+        );
     }
     let mut p = sim_core::config::load(&a.config)?;
     if let Some(n) = a.steps_per_rev {
@@ -55,30 +58,40 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         p.initial.airspeed = kt * 6076.115 / 3600.0;
     }
     let u = match &a.stick {
-        Some(v) => Stick { lat: v[0], lon: v[1], col: v[2], ped: v[3] },
+        Some(v) => Stick {
+            lat: v[0],
+            lon: v[1],
+            col: v[2],
+            ped: v[3],
+        },
         None => Stick::default(),
     };
     let mut m = Model::new(p);
     let steps = (a.duration / m.dt()).round() as u64;
     let mut out: Option<Box<dyn Write>> = match &a.csv {
         Some(path) => {
-            let f = std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+            let f = std::fs::File::create(path)
+                .with_context(|| format!("cannot create {}", path.display()))?;
             Some(Box::new(BufWriter::new(f)))
         }
         None => None,
     };
     if let Some(w) = out.as_mut() {
         history::write_header(w)?;
-        history::write_row(w, &m, &u, &m.outputs(&u))?;
+        history::write_row(w, &m, &m.outputs(&u))?;
     }
     for _ in 0..steps {
-        m.step(&u).with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
+        m.step(&u)
+            .with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
         if let Some(w) = out.as_mut() {
-            history::write_row(w, &m, &u, &m.outputs(&u))?;
+            history::write_row(w, &m, &m.outputs(&u))?;
         }
     }
     if let Some(w) = out.as_mut() {
         w.flush()?;
     }
-    Ok(SimSummary { frames: m.frame(), sim_time: m.time() })
+    Ok(SimSummary {
+        frames: m.frame(),
+        sim_time: m.time(),
+    })
 }
