@@ -29,6 +29,10 @@ pub enum BodyMode {
     /// Hub held: body velocity and rates stay as they are and do not
     /// accelerate (isolated-rotor and hub-fixed tests).
     Clamped,
+    /// Body held at its velocity, rates and attitude while the rotor and
+    /// inflow run free; the body accelerations it *would* have are computed
+    /// (fully coupled) and reported. The thesis's trim condition.
+    Held,
 }
 
 const NC: usize = 7;
@@ -436,9 +440,10 @@ pub fn evaluate(
     if p.physics.airframe_aero {
         let v_rel = v_b - wind_b;
         let speed = v_rel.norm();
+        let (alpha, beta) = crate::fuselage::flow_angles(v_rel);
         let flow = FlowState {
-            alpha: crate::fastmath::atan2(v_rel.z, (v_rel.x * v_rel.x + v_rel.y * v_rel.y).sqrt()),
-            beta: crate::fastmath::atan2(v_rel.y, v_rel.x),
+            alpha,
+            beta,
             airspeed: speed,
             wake_skew,
             a1s: tpp[1],
@@ -496,7 +501,7 @@ pub fn evaluate(
 
     // Solve for the core accelerations.
     let mut core = [0.0; NC];
-    if mode == BodyMode::Free || nc == 7 {
+    if mode != BodyMode::Clamped || nc == 7 {
         // Eliminate the blades; only the upper triangle of the rows that are
         // solved for is formed (the Schur complement is symmetric).
         let lo = if mode == BodyMode::Clamped { 6 } else { 0 };

@@ -5,11 +5,14 @@
 //! rolling and yawing moment (ft³) against sideslip. High-resolution ±25°
 //! tables hand over to ±90° tables (built by the thesis with `odli`).
 //!
-//! Angles: α = atan2(w, √(u²+v²)) ∈ [−90°, 90°] and β = atan2(v, u) ∈
-//! (−180°, 180°], so every flow direction has one (α, β). For |β| > 90° (flow
-//! from behind) the side tables are read at 180° − |β| on the same side:
-//! side force and rolling moment follow the cross-flow v and keep their sign;
-//! the yawing moment, a sin 2β (Munk) term, changes sign.
+//! Angles follow FLIGHTLAB's `aero3ds`: α = atan2(w, u) ∈ (−180°, 180°] and
+//! β = asin(v/V) ∈ [−90°, 90°], so every flow direction has one (α, β) and
+//! the loads stay continuous through vertical flow (hover in the downwash).
+//! The α tables cover ±90° and hold their end values beyond, as FLIGHTLAB's
+//! tables do: flight backwards faster than the vertical flow (|α| > 90°) is
+//! outside the thesis's data. Holding (rather than mirroring) keeps the loads
+//! continuous through α = ±90°, where `odli` leaves L/q nonzero and the
+//! hovering fuselage sits in the downwash.
 
 use crate::table::Table1;
 use crate::vec3::Vec3;
@@ -55,6 +58,18 @@ pub struct AeroLoads {
     pub qdyn: f64,
 }
 
+/// Angle of attack atan2(w, u) and sideslip asin(v/|v|) of a velocity.
+pub fn flow_angles(v: Vec3) -> (f64, f64) {
+    let vv = v.norm();
+    if vv < 1e-9 {
+        return (0.0, 0.0);
+    }
+    (
+        crate::fastmath::atan2(v.z, v.x),
+        (v.y / vv).clamp(-1.0, 1.0).asin(),
+    )
+}
+
 impl FuselageParams {
     /// Loads for the reference point moving at `v` relative to the air
     /// (body axes, ft/s) in air of density `rho`, with dynamic-pressure ratio
@@ -64,26 +79,20 @@ impl FuselageParams {
         if vv < 1e-6 {
             return AeroLoads::default();
         }
-        let alpha = crate::fastmath::atan2(v.z, (v.x * v.x + v.y * v.y).sqrt());
-        let beta = crate::fastmath::atan2(v.y, v.x);
+        let (alpha, beta) = flow_angles(v);
         let q = 0.5 * rho * vv * vv * q_ratio;
-        let (b_tab, yaw_sign) = if beta.abs() > std::f64::consts::FRAC_PI_2 {
-            (beta.signum() * std::f64::consts::PI - beta, -1.0)
-        } else {
-            (beta, 1.0)
-        };
         let lift = q * self.lift.eval(alpha);
         let drag = q * self.drag.eval(alpha);
-        let side = q * self.side.eval(b_tab);
+        let side = q * self.side.eval(beta);
         let m = Vec3::new(
-            q * self.roll.eval(b_tab),
+            q * self.roll.eval(beta),
             q * self.pitch.eval(alpha),
-            q * yaw_sign * self.yaw.eval(b_tab),
+            q * self.yaw.eval(beta),
         );
         let vhat = v * (1.0 / vv);
         let (sa, ca) = alpha.sin_cos();
-        let (sb, cb) = beta.sin_cos();
-        let lift_dir = Vec3::new(sa * cb, sa * sb, -ca);
+        // Perpendicular to the flow's projection on the x–z plane, "up".
+        let lift_dir = Vec3::new(sa, 0.0, -ca);
         let force = lift_dir * lift - vhat * drag + Vec3::Y * side;
         AeroLoads {
             force,
@@ -134,12 +143,23 @@ mod tests {
     }
 
     #[test]
-    fn sideslip_behind_mirrors_tables() {
+    fn drag_opposes_motion_backwards_too() {
         let f = fus();
-        let ahead = f.loads(Vec3::new(100.0, 20.0, 0.0), 0.002377, 1.0);
-        let behind = f.loads(Vec3::new(-100.0, 20.0, 0.0), 0.002377, 1.0);
-        assert!((ahead.force.y - behind.force.y).abs() < 1e-9);
-        assert!((ahead.moment.z + behind.moment.z).abs() < 1e-9);
-        assert!(behind.beta > 2.9);
+        let behind = f.loads(Vec3::new(-100.0, 0.0, 0.0), 0.002377, 1.0);
+        assert!(behind.force.x > 0.0 && (behind.alpha - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn loads_are_continuous_through_vertical_flow() {
+        // Hover in the downwash: the body moves up through the air.
+        let f = fus();
+        let a = f.loads(Vec3::new(1e-3, 0.0, -40.0), 0.002377, 1.0);
+        let b = f.loads(Vec3::new(-1e-3, 1e-3, -40.0), 0.002377, 1.0);
+        assert!(
+            (a.force - b.force).norm() < 1e-2,
+            "{:?} vs {:?}",
+            a.force,
+            b.force
+        );
     }
 }

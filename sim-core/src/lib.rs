@@ -40,6 +40,7 @@ pub mod stabilizer;
 pub mod state;
 pub mod table;
 pub mod tail_rotor;
+pub mod trim;
 pub mod vec3;
 
 pub use controls::{ControlInputs, Stick};

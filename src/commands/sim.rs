@@ -22,19 +22,57 @@ pub struct SimArgs {
     /// Override the config's steps per rotor revolution.
     #[arg(long)]
     pub steps_per_rev: Option<usize>,
-    /// Initial airspeed (kt), overriding the config's level-flight guess.
+    /// Trim speed (kt, equivalent); default: the config's initial airspeed.
     #[arg(long)]
     pub speed: Option<f64>,
+    /// Start from the config's level-flight guess instead of a trim.
+    #[arg(long)]
+    pub untrimmed: bool,
     /// Pilot stick held for the whole run, inches added to trim: lat,lon,col,ped.
     #[arg(long, value_delimiter = ',', num_args = 4)]
     pub stick: Option<Vec<f64>>,
 }
 
 /// What a run did.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SimSummary {
     pub frames: u64,
     pub sim_time: f64,
+    /// The trim the run started from, if any.
+    pub trim: Option<sim_core::trim::TrimResult>,
+}
+
+/// The model a run starts from: trimmed at `speed_kt` (or the config's
+/// initial airspeed) and the config's altitude, unless `untrimmed`.
+pub fn initial_model(
+    p: sim_core::Params,
+    speed_kt: Option<f64>,
+    untrimmed: bool,
+) -> Result<(Model, Option<sim_core::trim::TrimResult>)> {
+    use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, KT_TO_FPS};
+    let kt = match speed_kt {
+        Some(kt) if !(kt.is_finite() && (0.0..=250.0).contains(&kt)) => {
+            bail!("--speed must be between 0 and 250 kt, got {kt}")
+        }
+        Some(kt) => kt,
+        None => p.initial.airspeed / KT_TO_FPS,
+    };
+    if untrimmed {
+        let mut p = p;
+        p.initial.airspeed = kt * KT_TO_FPS;
+        return Ok((Model::new(p), None));
+    }
+    let cond = TrimCondition::level(kt, p.initial.altitude);
+    let t = trim(&p, &cond, None, &TrimOptions::default())?;
+    if !t.converged {
+        bail!(
+            "{}; start from the untrimmed guess with --untrimmed",
+            t.message
+                .clone()
+                .unwrap_or_else(|| "trim did not converge".into())
+        );
+    }
+    Ok((trimmed_model(&p, &t), Some(t)))
 }
 
 pub fn run(a: &SimArgs) -> Result<SimSummary> {
@@ -51,12 +89,6 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         }
         p.steps_per_rev = n;
     }
-    if let Some(kt) = a.speed {
-        if !(kt.is_finite() && (0.0..=250.0).contains(&kt)) {
-            bail!("--speed must be between 0 and 250 kt, got {kt}");
-        }
-        p.initial.airspeed = kt * 6076.115 / 3600.0;
-    }
     let u = match &a.stick {
         Some(v) => Stick {
             lat: v[0],
@@ -66,7 +98,7 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         },
         None => Stick::default(),
     };
-    let mut m = Model::new(p);
+    let (mut m, trim) = initial_model(p, a.speed, a.untrimmed)?;
     let steps = (a.duration / m.dt()).round() as u64;
     let mut out: Option<Box<dyn Write>> = match &a.csv {
         Some(path) => {
@@ -93,5 +125,6 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
     Ok(SimSummary {
         frames: m.frame(),
         sim_time: m.time(),
+        trim,
     })
 }

@@ -1,0 +1,138 @@
+//! Trim: converged residuals, independent re-checks, and plain failure at
+//! the control stops.
+
+mod common;
+use common::*;
+use sim_core::dynamics::BodyMode;
+use sim_core::trim::*;
+use sim_core::Stick;
+
+/// Averaged accelerations of a fresh held-body run from a trim result, with
+/// a longer settling time and averaging window than the trim itself used.
+fn recheck(p: &sim_core::Params, t: &TrimResult) -> f64 {
+    let mut m = trimmed_model(p, t);
+    m.set_body_mode(BodyMode::Held);
+    let spr = m.params().steps_per_rev;
+    for _ in 0..8 * spr {
+        m.step(&Stick::default()).unwrap();
+    }
+    let n = 4 * spr;
+    let mut acc = [0.0f64; 6];
+    for _ in 0..n {
+        m.step(&Stick::default()).unwrap();
+        let o = m.outputs(&Stick::default());
+        let a = [
+            o.body_accel.x,
+            o.body_accel.y,
+            o.body_accel.z,
+            o.body_ang_accel.x,
+            o.body_ang_accel.y,
+            o.body_ang_accel.z,
+        ];
+        for k in 0..6 {
+            acc[k] += a[k] / n as f64;
+        }
+    }
+    acc.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+#[test]
+fn trims_at_0_60_115_kt_below_1e_4_and_rechecks() {
+    let p = psh();
+    let mut prev: Option<TrimResult> = None;
+    for kt in [0.0, 60.0, 115.0] {
+        let t = trim(
+            &p,
+            &TrimCondition::level(kt, 90.0),
+            prev.as_ref(),
+            &TrimOptions::default(),
+        )
+        .unwrap();
+        let worst = t.residual.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(t.converged, "{kt} kt: {:?}", t.message);
+        assert!(worst < 1e-4, "{kt} kt residual {worst:e}");
+        let again = recheck(&p, &t);
+        eprintln!(
+            "{kt:5.1} kt: {} it, residual {worst:.1e}, recheck {again:.1e}; θ {:.2}° φ {:.2}°, stick lat {:.3} lon {:.3} col {:.3} ped {:.3}",
+            t.iterations,
+            t.pitch.to_degrees(),
+            t.roll.to_degrees(),
+            t.stick.lat,
+            t.stick.lon,
+            t.stick.col,
+            t.stick.ped
+        );
+        assert!(
+            again < 3e-4,
+            "{kt} kt: independent recheck residual {again:e}"
+        );
+        // Free flight from the trim stays put for 2 s.
+        let mut m = trimmed_model(&p, &t);
+        let v0 = m.state().velocity_body();
+        for _ in 0..(2.0 / m.dt()) as usize {
+            m.step(&Stick::default()).unwrap();
+        }
+        let dv = (m.state().velocity_body() - v0).norm();
+        let w = m.state().rates_body().norm();
+        assert!(
+            dv < 0.2 && w < 0.005,
+            "{kt} kt: drifted {dv:.3} ft/s, rates {w:.4} rad/s"
+        );
+        prev = Some(t);
+    }
+}
+
+#[test]
+fn trim_beyond_the_stops_names_the_saturated_control() {
+    let p = psh();
+    // Sweep up to 160 kt: somewhere past ~135 kt (thesis) a control runs out.
+    let mut prev: Option<TrimResult> = None;
+    let mut failure = None;
+    for kt in (100..=160).step_by(10) {
+        let t = trim(
+            &p,
+            &TrimCondition::level(kt as f64, 90.0),
+            prev.as_ref(),
+            &TrimOptions::default(),
+        )
+        .unwrap();
+        if !t.converged {
+            failure = Some(t);
+            break;
+        }
+        prev = Some(t);
+    }
+    let t = failure.expect("a control should saturate below 160 kt");
+    let msg = t.message.clone().unwrap_or_default();
+    let control = t.limiting_control.expect("the saturated control is named");
+    eprintln!("limit at {} kt: {msg}", t.condition.airspeed_kt);
+    assert!(msg.contains(control) && msg.contains("stop"), "{msg}");
+    assert!(!t.history.is_empty());
+}
+
+#[test]
+fn bad_trim_requests_are_errors() {
+    let p = psh();
+    assert!(matches!(
+        trim(
+            &p,
+            &TrimCondition::level(-5.0, 0.0),
+            None,
+            &TrimOptions::default()
+        ),
+        Err(TrimError::Airspeed(_))
+    ));
+    let steep = TrimCondition {
+        climb_fpm: 20_000.0,
+        ..TrimCondition::level(60.0, 0.0)
+    };
+    assert!(matches!(
+        trim(&p, &steep, None, &TrimOptions::default()),
+        Err(TrimError::ClimbExceedsAirspeed { .. })
+    ));
+    let nan = TrimCondition {
+        altitude_ft: f64::NAN,
+        ..TrimCondition::level(60.0, 0.0)
+    };
+    assert!(trim(&p, &nan, None, &TrimOptions::default()).is_err());
+}
