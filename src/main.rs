@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use rotorlab::commands::{bench, sim};
+use rotorlab::commands::{bench, sim, trim};
 
 #[derive(Parser)]
 #[command(
@@ -21,6 +21,8 @@ enum Command {
     Sim(sim::SimArgs),
     /// Measure how fast the model steps.
     Bench(bench::BenchArgs),
+    /// Trim across airspeeds (JSON, optional CSV).
+    Trim(trim::TrimArgs),
 }
 
 fn main() -> Result<()> {
@@ -48,6 +50,38 @@ fn main() -> Result<()> {
                     "; time history in {}",
                     p.display()
                 ))
+            );
+        }
+        Command::Trim(a) => {
+            let sweep = trim::run(&a, |p| {
+                let status = if p.converged {
+                    format!(
+                        "trimmed in {:2} iterations (residual {:.1e})",
+                        p.iterations, p.residual
+                    )
+                } else {
+                    p.message
+                        .clone()
+                        .unwrap_or_else(|| "did not converge".into())
+                };
+                eprintln!(
+                    "{:6.1} kt: {status}; pitch {:6.2}°, roll {:5.2}°, stick % lat {:5.1} lon {:5.1} col {:5.1} ped {:5.1}, {:5.0} hp",
+                    p.airspeed_kt,
+                    p.pitch_deg,
+                    p.roll_deg,
+                    p.stick_pct.lat,
+                    p.stick_pct.lon,
+                    p.stick_pct.col,
+                    p.stick_pct.ped,
+                    p.main_rotor_power_hp
+                );
+            })?;
+            let ok = sweep.points.iter().filter(|p| p.converged).count();
+            eprintln!(
+                "{ok}/{} points trimmed in {:.2} s; written to {}",
+                sweep.points.len(),
+                sweep.wall_s,
+                a.out.display()
             );
         }
         Command::Bench(a) => {

@@ -150,6 +150,9 @@ struct Evaluator<'a> {
     opts: TrimOptions,
     rho: f64,
     evaluations: usize,
+    /// Multiplies the settling and averaging revolutions; raised when the
+    /// residual is too noisy for the line search to make progress.
+    patience: usize,
 }
 
 impl Evaluator<'_> {
@@ -178,13 +181,13 @@ impl Evaluator<'_> {
         m.set_state(s);
         let spr = m.params().steps_per_rev;
         let u = Stick::default();
-        for _ in 0..settle * spr {
+        for _ in 0..settle * self.patience * spr {
             if m.step(&u).is_err() {
                 return ([f64::NAN; 6], *m.state());
             }
         }
         let mut acc = [0.0; 6];
-        let n = self.opts.average_revs * spr;
+        let n = self.opts.average_revs * self.patience * spr;
         for _ in 0..n {
             if m.step(&u).is_err() {
                 return ([f64::NAN; 6], *m.state());
@@ -297,6 +300,7 @@ pub fn trim(
         opts: *opts,
         rho,
         evaluations: 0,
+        patience: 1,
     };
     let lim = bounds(params);
     let clamp = |x: [f64; 6]| {
@@ -440,6 +444,16 @@ pub fn trim(
             }
             // A Broyden Jacobian failed: retry with a fresh one.
             None if !jac_fd => have_jac = false,
+            // A fresh one failed too: the residual is noisy (slow lag
+            // transients). Settle and average longer, and try again.
+            None if ev.patience < 4 => {
+                ev.patience *= 2;
+                let (rn, sn) = ev.residual(&x, &rotor, opts.settle_revs);
+                r = rn;
+                rotor = sn;
+                have_jac = false;
+                converged = max_abs(&r) < opts.tolerance;
+            }
             None => {
                 message = Some("no step along the Newton direction reduces the residual".into());
                 break;

@@ -2,3 +2,4 @@
 
 pub mod bench;
 pub mod sim;
+pub mod trim;
