@@ -5,3 +5,4 @@
 
 pub mod commands;
 pub mod history;
+pub mod plot;

@@ -10,7 +10,7 @@ use crate::error::ConfigError;
 use crate::fuselage::{FuselageParams, SplitTable};
 use crate::inflow::{SkewVariation, UniformMomentum};
 use crate::interference::InterferenceTables;
-use crate::params::{Drivetrain, InitialCondition, Interference, Params, Physics};
+use crate::params::{Drivetrain, EngineLimits, InitialCondition, Interference, Params, Physics};
 use crate::quantity::{Axis, Quantity, Reader};
 use crate::rotor::{BladeLayout, BladeMass, RotorParams};
 use crate::section::SectionTables;
@@ -40,6 +40,17 @@ struct File {
     drivetrain: DrivetrainCfg,
     controls: Controls,
     interference: InterferenceCfg,
+    engines: Engines,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Engines {
+    count: Q,
+    takeoff: Q,
+    intermediate: Q,
+    max_continuous: Q,
+    installation_efficiency: Q,
 }
 
 #[derive(Debug, Deserialize)]
@@ -825,5 +836,20 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
             ped: ped_t,
         },
         initial: ic,
+        engines: EngineLimits {
+            count: r.count(&f.engines.count, "engines.count", 1)?,
+            takeoff_hp: r.positive(&f.engines.takeoff, "engines.takeoff", "hp")?,
+            intermediate_hp: r.positive(&f.engines.intermediate, "engines.intermediate", "hp")?,
+            max_continuous_hp: r.positive(
+                &f.engines.max_continuous,
+                "engines.max_continuous",
+                "hp",
+            )?,
+            installation_efficiency: r.positive(
+                &f.engines.installation_efficiency,
+                "engines.installation_efficiency",
+                "nd",
+            )?,
+        },
     })
 }

@@ -77,6 +77,25 @@ pub struct InitialCondition {
     pub inflow: f64,
 }
 
+/// Installed engine ratings at sea level, standard day (for plots and
+/// performance checks; the drivetrain itself is governed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineLimits {
+    pub count: usize,
+    /// Per engine, shaft horsepower.
+    pub takeoff_hp: f64,
+    pub intermediate_hp: f64,
+    pub max_continuous_hp: f64,
+    pub installation_efficiency: f64,
+}
+
+impl EngineLimits {
+    /// Installed power of all engines at a per-engine rating (hp).
+    pub fn installed(&self, per_engine_hp: f64) -> f64 {
+        per_engine_hp * self.count as f64 * self.installation_efficiency
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     pub name: String,
@@ -104,6 +123,7 @@ pub struct Params {
     /// Trim offsets (Xatrm, Xbtrm, Xctrm, Xptrm), inches.
     pub trim: Stick,
     pub initial: InitialCondition,
+    pub engines: EngineLimits,
 }
 
 impl Params {

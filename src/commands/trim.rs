@@ -29,6 +29,9 @@ pub struct TrimArgs {
     /// Also write one CSV row per point.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// Also draw stick positions, attitudes and power (SVG).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Keep going past a failed point (default: stop at the first control limit).
     #[arg(long)]
     pub keep_going: bool,
@@ -272,6 +275,9 @@ pub fn run(a: &TrimArgs, progress: impl Fn(&TrimPoint)) -> Result<TrimSweep> {
         std::fs::write(path, csv(&sweep))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
+    if let Some(path) = &a.plot {
+        plot(path, &sweep, &p.engines)?;
+    }
     Ok(sweep)
 }
 
@@ -339,4 +345,62 @@ mod tests {
         assert!(parse_speeds("10:0:5").is_err());
         assert!(parse_speeds("-5").is_err());
     }
+}
+
+/// The thesis's Figure 14 (stick positions against airspeed), plus the
+/// attitudes and the power required against the installed engine ratings.
+fn plot(path: &std::path::Path, s: &TrimSweep, e: &sim_core::params::EngineLimits) -> Result<()> {
+    use crate::plot::{panels, Panel, Series};
+    let ok: Vec<&TrimPoint> = s.points.iter().filter(|p| p.converged).collect();
+    let line = |name: &str, f: &dyn Fn(&TrimPoint) -> f64| {
+        Series::line(name, ok.iter().map(|p| (p.airspeed_kt, f(p))).collect())
+    };
+    let (v0, v1) = (
+        ok.first().map_or(0.0, |p| p.airspeed_kt),
+        ok.last().map_or(1.0, |p| p.airspeed_kt),
+    );
+    let flat = |name: String, hp: f64| Series::limit(name, vec![(v0, hp), (v1, hp)]);
+    panels(
+        path,
+        &format!("Trim sweep, {}", s.config),
+        "equivalent airspeed (kt)",
+        &[
+            Panel {
+                y_label: "stick position (% of travel)".into(),
+                series: vec![
+                    line("lateral (0 = full left)", &|p| p.stick_pct.lat),
+                    line("longitudinal (0 = full aft)", &|p| p.stick_pct.lon),
+                    line("collective (0 = full down)", &|p| p.stick_pct.col),
+                    line("pedal (0 = full left)", &|p| p.stick_pct.ped),
+                ],
+            },
+            Panel {
+                y_label: "attitude (deg)".into(),
+                series: vec![
+                    line("pitch", &|p| p.pitch_deg),
+                    line("roll", &|p| p.roll_deg),
+                ],
+            },
+            Panel {
+                y_label: "power (hp)".into(),
+                series: vec![
+                    line("main rotor", &|p| p.main_rotor_power_hp),
+                    line("main + tail rotor", &|p| {
+                        p.main_rotor_power_hp + p.tail_rotor_power_hp
+                    }),
+                    flat(
+                        format!(
+                            "max continuous ({:.0} hp)",
+                            e.installed(e.max_continuous_hp)
+                        ),
+                        e.installed(e.max_continuous_hp),
+                    ),
+                    flat(
+                        format!("take-off ({:.0} hp)", e.installed(e.takeoff_hp)),
+                        e.installed(e.takeoff_hp),
+                    ),
+                ],
+            },
+        ],
+    )
 }
