@@ -53,7 +53,7 @@ pub fn parse_speeds(s: &str) -> Result<Vec<f64>> {
         let [a, b, step] = p[..] else {
             return Err(bad("a range needs start:end:step"));
         };
-        if !(step > 0.0) || b < a {
+        if step.is_nan() || step <= 0.0 || b < a {
             return Err(bad("the step must be positive and end ≥ start"));
         }
         let n = ((b - a) / step + 1e-9).floor() as usize;
@@ -161,8 +161,8 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
         trt += o.tail_rotor.thrust / n;
         trp += o.tail_rotor.power / n;
         lam += o.lambda_total / n;
-        for k in 0..3 {
-            tpp[k] += o.tpp[k] / n;
+        for (acc, v) in tpp.iter_mut().zip(o.tpp) {
+            *acc += v / n;
         }
     }
     let r = &p.rigging;
