@@ -331,22 +331,6 @@ fn csv(s: &TrimSweep) -> String {
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::parse_speeds;
-
-    #[test]
-    fn speeds_parse_as_lists_and_ranges() {
-        assert_eq!(parse_speeds("0,60,115").unwrap(), vec![0.0, 60.0, 115.0]);
-        assert_eq!(parse_speeds("0:140:5").unwrap().len(), 29);
-        assert_eq!(*parse_speeds("0:140:5").unwrap().last().unwrap(), 140.0);
-        assert!(parse_speeds("0:10").is_err());
-        assert!(parse_speeds("a,b").is_err());
-        assert!(parse_speeds("10:0:5").is_err());
-        assert!(parse_speeds("-5").is_err());
-    }
-}
-
 /// The thesis's Figure 14 (stick positions against airspeed), plus the
 /// attitudes and the power required against the installed engine ratings.
 fn plot(path: &std::path::Path, s: &TrimSweep, e: &sim_core::params::EngineLimits) -> Result<()> {
@@ -403,4 +387,20 @@ fn plot(path: &std::path::Path, s: &TrimSweep, e: &sim_core::params::EngineLimit
             },
         ],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_speeds;
+
+    #[test]
+    fn speeds_parse_as_lists_and_ranges() {
+        assert_eq!(parse_speeds("0,60,115").unwrap(), vec![0.0, 60.0, 115.0]);
+        assert_eq!(parse_speeds("0:140:5").unwrap().len(), 29);
+        assert_eq!(*parse_speeds("0:140:5").unwrap().last().unwrap(), 140.0);
+        assert!(parse_speeds("0:10").is_err());
+        assert!(parse_speeds("a,b").is_err());
+        assert!(parse_speeds("10:0:5").is_err());
+        assert!(parse_speeds("-5").is_err());
+    }
 }
