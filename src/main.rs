@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use rotorlab::commands::{bench, sim, trim};
+use rotorlab::commands::{bench, linearize, response, sim, trim};
 
 #[derive(Parser)]
 #[command(
@@ -23,6 +23,10 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Trim across airspeeds (JSON, optional CSV).
     Trim(trim::TrimArgs),
+    /// Linear model about a trim: full and reduced A, B, modes.
+    Linearize(linearize::LinearizeArgs),
+    /// Standard input from trim: nonlinear against linear (CSV and SVG).
+    Response(response::ResponseArgs),
 }
 
 fn main() -> Result<()> {
@@ -81,6 +85,40 @@ fn main() -> Result<()> {
                 "{ok}/{} points trimmed in {:.2} s; written to {}",
                 sweep.points.len(),
                 sweep.wall_s,
+                a.out.display()
+            );
+        }
+        Command::Linearize(a) => {
+            let t0 = std::time::Instant::now();
+            let out = linearize::run(&a)?;
+            eprintln!(
+                "{} kt: {}-DOF model, {} azimuths averaged, in {:.0} ms; modes:",
+                out.airspeed_kt,
+                out.reduced_dof,
+                out.azimuths_averaged,
+                t0.elapsed().as_secs_f64() * 1e3
+            );
+            for m in &out.modes {
+                let when = match (m.period_s, m.time_to_half_s, m.time_to_double_s) {
+                    (Some(p), _, _) => format!("period {p:.2} s"),
+                    (None, Some(h), _) => format!("time to half {h:.2} s"),
+                    (None, None, Some(d)) => format!("time to double {d:.2} s"),
+                    _ => String::new(),
+                };
+                eprintln!(
+                    "  {:22} {:+8.4} {:+8.4}i  ω {:.3} rad/s  ζ {:+.3}  {when}",
+                    m.name, m.real, m.imag, m.frequency_rad_s, m.damping_ratio
+                );
+            }
+            eprintln!("written to {}", a.out.display());
+        }
+        Command::Response(a) => {
+            let r = response::run(&a)?;
+            eprintln!(
+                "{} input: {} samples over {:.1} s; written to {}/response.csv and response.svg",
+                r.axis.name(),
+                r.time.len(),
+                r.time.last().copied().unwrap_or(0.0),
                 a.out.display()
             );
         }

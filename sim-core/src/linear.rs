@@ -14,10 +14,16 @@ use crate::trim::TrimResult;
 use crate::vec3::{Quat, Vec3};
 use nalgebra::{Complex, DMatrix, DVector};
 
+/// A system ẋ = f(x, u) as a closure.
+pub type System<'a> = dyn FnMut(&[f64], &[f64]) -> Vec<f64> + 'a;
+
+/// A reduced model: A, B and the names of the kept states.
+pub type Reduced = (DMatrix<f64>, DMatrix<f64>, Vec<&'static str>);
+
 /// Central-difference Jacobians A = ∂f/∂x, B = ∂f/∂u of `f(x, u)` at
 /// (x0, u0) with steps `dx`, `du`.
 pub fn jacobians(
-    f: &mut dyn FnMut(&[f64], &[f64]) -> Vec<f64>,
+    f: &mut System,
     x0: &[f64],
     u0: &[f64],
     dx: &[f64],
@@ -68,9 +74,16 @@ pub fn qs_reduce(
     keep: &[usize],
     elim: &[usize],
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), LinearError> {
-    let sub = |m: &DMatrix<f64>, r: &[usize], c: &[usize]| DMatrix::from_fn(r.len(), c.len(), |i, j| m[(r[i], c[j])]);
+    let sub = |m: &DMatrix<f64>, r: &[usize], c: &[usize]| {
+        DMatrix::from_fn(r.len(), c.len(), |i, j| m[(r[i], c[j])])
+    };
     let cols: Vec<usize> = (0..b.ncols()).collect();
-    let (akk, ake, aek, aee) = (sub(a, keep, keep), sub(a, keep, elim), sub(a, elim, keep), sub(a, elim, elim));
+    let (akk, ake, aek, aee) = (
+        sub(a, keep, keep),
+        sub(a, keep, elim),
+        sub(a, elim, keep),
+        sub(a, elim, elim),
+    );
     let (bk, be) = (sub(b, keep, &cols), sub(b, elim, &cols));
     if elim.is_empty() {
         return Ok((akk, bk));
@@ -83,10 +96,33 @@ pub fn qs_reduce(
 
 /// Names (with units) of the full linear state.
 pub const FULL_STATES: [&str; 27] = [
-    "u_fps", "v_fps", "w_fps", "p_rps", "q_rps", "r_rps", "phi_rad", "theta_rad", "psi_rad", "h_ft",
-    "beta0_rad", "beta1c_rad", "beta1s_rad", "betad_rad", "zeta0_rad", "zeta1c_rad", "zeta1s_rad", "zetad_rad",
-    "beta0_dot_rps", "beta1c_dot_rps", "beta1s_dot_rps", "betad_dot_rps", "zeta0_dot_rps", "zeta1c_dot_rps",
-    "zeta1s_dot_rps", "zetad_dot_rps", "lambda0",
+    "u_fps",
+    "v_fps",
+    "w_fps",
+    "p_rps",
+    "q_rps",
+    "r_rps",
+    "phi_rad",
+    "theta_rad",
+    "psi_rad",
+    "h_ft",
+    "beta0_rad",
+    "beta1c_rad",
+    "beta1s_rad",
+    "betad_rad",
+    "zeta0_rad",
+    "zeta1c_rad",
+    "zeta1s_rad",
+    "zetad_rad",
+    "beta0_dot_rps",
+    "beta1c_dot_rps",
+    "beta1s_dot_rps",
+    "betad_dot_rps",
+    "zeta0_dot_rps",
+    "zeta1c_dot_rps",
+    "zeta1s_dot_rps",
+    "zetad_dot_rps",
+    "lambda0",
 ];
 /// Inputs: pilot stick (inches), in the thesis's order [xb xa xp xc].
 pub const INPUTS: [&str; 4] = ["lon_in", "lat_in", "ped_in", "col_in"];
@@ -97,7 +133,12 @@ const LAG: [usize; 8] = [14, 15, 16, 17, 22, 23, 24, 25];
 const INFLOW_IX: usize = 26;
 
 fn stick_of(u: &[f64]) -> Stick {
-    Stick { lon: u[0], lat: u[1], ped: u[2], col: u[3] }
+    Stick {
+        lon: u[0],
+        lat: u[1],
+        ped: u[2],
+        col: u[3],
+    }
 }
 
 /// MBC of per-blade values `x` at azimuths ψ_i.
@@ -154,7 +195,12 @@ pub fn to_full(base: &StateVector, x: &[f64]) -> StateVector {
     let om = s.x[ROTOR_SPEED];
     for (k, base_ix) in [(0usize, 10usize), (1, 14)] {
         let (x0, xc, xs, xdf) = (x[base_ix], x[base_ix + 1], x[base_ix + 2], x[base_ix + 3]);
-        let (d0, dc, ds, dd) = (x[base_ix + 8], x[base_ix + 9], x[base_ix + 10], x[base_ix + 11]);
+        let (d0, dc, ds, dd) = (
+            x[base_ix + 8],
+            x[base_ix + 9],
+            x[base_ix + 10],
+            x[base_ix + 11],
+        );
         for i in 0..4 {
             let p = az + std::f64::consts::FRAC_PI_2 * i as f64;
             let sgn = if i % 2 == 0 { 1.0 } else { -1.0 };
@@ -230,7 +276,11 @@ fn steps() -> ([f64; 27], [f64; 4]) {
 /// Linearise about a trim: central differences of the free-flight model at
 /// `azimuths` points spread over one revolution of the periodic trim orbit,
 /// averaged (the thesis averaged three).
-pub fn linearize(params: &Params, t: &TrimResult, azimuths: usize) -> Result<LinearModel, LinearError> {
+pub fn linearize(
+    params: &Params,
+    t: &TrimResult,
+    azimuths: usize,
+) -> Result<LinearModel, LinearError> {
     if params.rotor.blades != 4 {
         return Err(LinearError::Blades(params.rotor.blades));
     }
@@ -264,7 +314,11 @@ pub fn linearize(params: &Params, t: &TrimResult, azimuths: usize) -> Result<Lin
         }
     }
     let n = taken.max(1) as f64;
-    Ok(LinearModel { a: a / n, b: b / n, azimuths: taken })
+    Ok(LinearModel {
+        a: a / n,
+        b: b / n,
+        azimuths: taken,
+    })
 }
 
 /// States kept and eliminated for an n-DOF reduction (the thesis's
@@ -272,7 +326,12 @@ pub fn linearize(params: &Params, t: &TrimResult, azimuths: usize) -> Result<Lin
 /// and altitude are always dropped (they do not feed back).
 pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
     let mut keep: Vec<usize> = BODY8.to_vec();
-    let mut elim: Vec<usize> = FLAP.iter().chain(LAG.iter()).copied().chain([INFLOW_IX]).collect();
+    let mut elim: Vec<usize> = FLAP
+        .iter()
+        .chain(LAG.iter())
+        .copied()
+        .chain([INFLOW_IX])
+        .collect();
     let mut take = |ix: &[usize], keep: &mut Vec<usize>| {
         keep.extend_from_slice(ix);
         elim.retain(|e| !ix.contains(e));
@@ -300,7 +359,7 @@ pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
 
 impl LinearModel {
     /// The n-DOF quasi-statically reduced model and its state names.
-    pub fn reduced(&self, dof: usize) -> Result<(DMatrix<f64>, DMatrix<f64>, Vec<&'static str>), LinearError> {
+    pub fn reduced(&self, dof: usize) -> Result<Reduced, LinearError> {
         let (keep, elim) = reduction(dof)?;
         let (a, b) = qs_reduce(&self.a, &self.b, &keep, &elim)?;
         Ok((a, b, keep.iter().map(|&i| FULL_STATES[i]).collect()))
@@ -343,7 +402,11 @@ pub fn eigen(a: &DMatrix<f64>) -> Vec<(Complex<f64>, Vec<Complex<f64>>)> {
             }
         }
         // Make the largest component real and positive.
-        let big = v.iter().copied().max_by(|x, y| x.norm().total_cmp(&y.norm())).unwrap_or(Complex::new(1.0, 0.0));
+        let big = v
+            .iter()
+            .copied()
+            .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+            .unwrap_or(Complex::new(1.0, 0.0));
         let rot = big.conj() / Complex::new(big.norm().max(1e-300), 0.0);
         out.push((lam, v.iter().map(|c| c * rot).collect()));
     }
@@ -443,7 +506,13 @@ pub fn simulate(a: &DMatrix<f64>, b: &DMatrix<f64>, u: &[Vec<f64>], dt: f64) -> 
 
 /// Frequency response y/u of output `out` to input `inp` at `w` (rad/s):
 /// H(jω) = C (jωI − A)⁻¹ B, magnitude (dB) and phase (deg, unwrapped).
-pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, inp: usize, out: usize, w: &[f64]) -> Vec<(f64, f64, f64)> {
+pub fn bode(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    inp: usize,
+    out: usize,
+    w: &[f64],
+) -> Vec<(f64, f64, f64)> {
     let n = a.nrows();
     let ac: DMatrix<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
     let bc: DVector<Complex<f64>> = DVector::from_fn(n, |i, _| Complex::new(b[(i, inp)], 0.0));
@@ -451,7 +520,11 @@ pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, inp: usize, out: usize, w: &[f64
     w.iter()
         .map(|&wk| {
             let m = DMatrix::<Complex<f64>>::identity(n, n) * Complex::new(0.0, wk) - &ac;
-            let h = m.lu().solve(&bc).map(|x| x[out]).unwrap_or(Complex::new(f64::NAN, 0.0));
+            let h = m
+                .lu()
+                .solve(&bc)
+                .map(|x| x[out])
+                .unwrap_or(Complex::new(f64::NAN, 0.0));
             let mut ph = h.arg().to_degrees();
             if let Some(prev) = last {
                 while ph - prev > 180.0 {

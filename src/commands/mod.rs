@@ -1,5 +1,7 @@
 //! One module per command.
 
 pub mod bench;
+pub mod linearize;
+pub mod response;
 pub mod sim;
 pub mod trim;

@@ -1,0 +1,131 @@
+//! Linearisation, quasi-static reduction and the MBC mapping.
+
+mod common;
+use common::*;
+use nalgebra::DMatrix;
+use sim_core::linear::*;
+use sim_core::trim::*;
+
+#[test]
+fn jacobians_reproduce_an_analytic_system() {
+    // f = [x1² + 3 x0 u0, sin x0 − 2 x1 + u1] at x = (0.5, 1), u = (0.2, 0).
+    let mut f = |x: &[f64], u: &[f64]| {
+        vec![
+            x[1] * x[1] + 3.0 * x[0] * u[0],
+            x[0].sin() - 2.0 * x[1] + u[1],
+        ]
+    };
+    let (a, b) = jacobians(
+        &mut f,
+        &[0.5, 1.0],
+        &[0.2, 0.0],
+        &[1e-5, 1e-5],
+        &[1e-5, 1e-5],
+    );
+    let ea = DMatrix::from_row_slice(2, 2, &[0.6, 2.0, 0.5f64.cos(), -2.0]);
+    let eb = DMatrix::from_row_slice(2, 2, &[1.5, 0.0, 0.0, 1.0]);
+    assert!((a - ea).abs().max() < 1e-9 && (b - eb).abs().max() < 1e-9);
+}
+
+#[test]
+fn quasi_static_reduction_gives_the_known_slow_system() {
+    // Slow x0: ẋ0 = −0.5 x0 + 2 x1 + u; fast x1: ε ẋ1 = 0.3 x0 − x1 + 4 u.
+    // Setting ẋ1 = 0: x1 = 0.3 x0 + 4 u, so ẋ0 = 0.1 x0 + 9 u for every ε.
+    for eps in [1e-3, 1e-1] {
+        let a = DMatrix::from_row_slice(2, 2, &[-0.5, 2.0, 0.3 / eps, -1.0 / eps]);
+        let b = DMatrix::from_row_slice(2, 1, &[1.0, 4.0 / eps]);
+        let (ar, br) = qs_reduce(&a, &b, &[0], &[1]).unwrap();
+        assert!(
+            (ar[(0, 0)] - 0.1).abs() < 1e-12 && (br[(0, 0)] - 9.0).abs() < 1e-12,
+            "{ar} {br}"
+        );
+    }
+    // A singular fast block is refused, not divided by.
+    let a = DMatrix::from_row_slice(2, 2, &[-0.5, 2.0, 0.0, 0.0]);
+    let b = DMatrix::from_row_slice(2, 1, &[1.0, 0.0]);
+    assert_eq!(
+        qs_reduce(&a, &b, &[0], &[1]).unwrap_err(),
+        LinearError::SingularEliminated
+    );
+}
+
+#[test]
+fn mbc_mapping_round_trips_and_matches_the_state_derivative() {
+    let p = psh();
+    let t = trim(
+        &p,
+        &TrimCondition::level(115.0, 90.0),
+        None,
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    let m = trimmed_model(&p, &t);
+    let s0 = *m.state();
+    let x0 = to_linear(&s0);
+    let back = to_linear(&to_full(&s0, &x0));
+    assert!(x0
+        .iter()
+        .zip(back.iter())
+        .all(|(a, b)| (a - b).abs() < 1e-12));
+    // ẋ_lin from the chain rule against a tiny step of the model.
+    let xd = linear_derivative(&s0, &m.derivative(&sim_core::Stick::default()));
+    let mut fine = p.clone();
+    fine.steps_per_rev = 24_000;
+    fine.trim = t.stick;
+    let mut mf = sim_core::Model::new(fine);
+    mf.set_state(s0);
+    mf.step(&sim_core::Stick::default()).unwrap();
+    let x1 = to_linear(mf.state());
+    for i in 10..26 {
+        let fd = (x1[i] - x0[i]) / mf.dt();
+        assert!(
+            (fd - xd[i]).abs() < 2e-3 * (1.0 + xd[i].abs()),
+            "{}: {} vs {}",
+            FULL_STATES[i],
+            xd[i],
+            fd
+        );
+    }
+}
+
+#[test]
+fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
+    // Thesis Figure 15 and Prouty: one unstable complex pair, the phugoid.
+    let p = psh();
+    let t = trim(
+        &p,
+        &TrimCondition::level(115.0, 90.0),
+        None,
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    let lm = linearize(&p, &t, 24).unwrap();
+    let (a, _, names) = lm.reduced(6).unwrap();
+    assert_eq!(
+        names,
+        [
+            "u_fps",
+            "v_fps",
+            "w_fps",
+            "p_rps",
+            "q_rps",
+            "r_rps",
+            "phi_rad",
+            "theta_rad"
+        ]
+    );
+    let ms = modes(&a, 115.0 * KT_TO_FPS);
+    for m in &ms {
+        eprintln!("{:22} {:+.4} {:+.4}i", m.name, m.real, m.imag);
+    }
+    let unstable: Vec<_> = ms.iter().filter(|m| m.real > 0.0 && m.imag > 0.0).collect();
+    assert_eq!(unstable.len(), 1, "one unstable oscillatory mode");
+    assert_eq!(unstable[0].name, "phugoid");
+    let period = unstable[0].period_s.unwrap();
+    assert!((10.0..40.0).contains(&period), "phugoid period {period} s");
+    // Every other mode is stable or a slow real root.
+    assert!(ms
+        .iter()
+        .filter(|m| m.imag > 0.0 && m.name != "phugoid")
+        .all(|m| m.real < 0.0));
+}

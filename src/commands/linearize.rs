@@ -1,0 +1,172 @@
+//! `rotorlab linearize`: full-state and reduced linear models about a trim,
+//! with eigenvalues, named modes and the characteristic polynomial.
+
+use anyhow::{bail, Context, Result};
+use nalgebra::DMatrix;
+use serde::Serialize;
+use sim_core::linear::{
+    characteristic_polynomial, linearize, modes, LinearModel, FULL_STATES, INPUTS,
+};
+use sim_core::trim::{trim, TrimCondition, TrimOptions, TrimResult, KT_TO_FPS};
+use sim_core::Params;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct LinearizeArgs {
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// Equivalent airspeed of the trim (kt).
+    #[arg(long, default_value_t = 115.0)]
+    pub speed: f64,
+    #[arg(long)]
+    pub altitude_ft: Option<f64>,
+    /// Degrees of freedom of the reduced model: 6, 10, 11 or 15.
+    #[arg(long, default_value_t = 6)]
+    pub dof: usize,
+    /// Azimuth positions over one revolution to average.
+    #[arg(long, default_value_t = 24)]
+    pub azimuths: usize,
+    #[arg(long, default_value = "lin.json")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Matrices {
+    pub states: Vec<String>,
+    pub inputs: Vec<String>,
+    pub a: Vec<Vec<f64>>,
+    pub b: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ModeOut {
+    pub name: String,
+    pub real: f64,
+    pub imag: f64,
+    pub frequency_rad_s: f64,
+    pub damping_ratio: f64,
+    pub period_s: Option<f64>,
+    pub time_to_half_s: Option<f64>,
+    pub time_to_double_s: Option<f64>,
+    /// Eigenvector over the reduced states, [re, im] pairs.
+    pub eigenvector: Vec<[f64; 2]>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct LinearOut {
+    pub config: String,
+    pub airspeed_kt: f64,
+    pub altitude_ft: f64,
+    pub trim_pitch_deg: f64,
+    pub trim_roll_deg: f64,
+    pub azimuths_averaged: usize,
+    pub reduced_dof: usize,
+    /// Reduced model.
+    pub reduced: Matrices,
+    pub eigenvalues: Vec<[f64; 2]>,
+    pub modes: Vec<ModeOut>,
+    /// det(sI − A) coefficients, highest power first.
+    pub characteristic_polynomial: Vec<f64>,
+    pub full: Matrices,
+    pub full_eigenvalues: Vec<[f64; 2]>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+fn eigs(a: &DMatrix<f64>) -> Vec<[f64; 2]> {
+    let mut e: Vec<[f64; 2]> = a
+        .clone()
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| [c.re, c.im])
+        .collect();
+    e.sort_by(|x, y| x[0].total_cmp(&y[0]).then(x[1].total_cmp(&y[1])));
+    e
+}
+
+/// Trim at `speed` and linearise: shared by `linearize`, `response`, `freq`.
+pub fn trim_and_linearize(
+    p: &Params,
+    speed: f64,
+    altitude: f64,
+    azimuths: usize,
+) -> Result<(TrimResult, LinearModel)> {
+    if !(speed.is_finite() && (0.0..=250.0).contains(&speed)) {
+        bail!("--speed must be between 0 and 250 kt, got {speed}");
+    }
+    let t = trim(
+        p,
+        &TrimCondition::level(speed, altitude),
+        None,
+        &TrimOptions::default(),
+    )?;
+    if !t.converged {
+        bail!(
+            "{}",
+            t.message
+                .clone()
+                .unwrap_or_else(|| format!("no trim at {speed} kt"))
+        );
+    }
+    let lm = linearize(p, &t, azimuths).context("linearisation")?;
+    Ok((t, lm))
+}
+
+pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
+    let p = sim_core::config::load(&a.config)?;
+    let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
+    let (t, lm) = trim_and_linearize(&p, a.speed, altitude, a.azimuths)?;
+    let (ar, br, names) = lm.reduced(a.dof)?;
+    let speed_fps = a.speed * KT_TO_FPS;
+    let ms = if a.dof == 0 {
+        vec![]
+    } else {
+        modes(&ar, speed_fps)
+    };
+    let inputs: Vec<String> = INPUTS.iter().map(|s| s.to_string()).collect();
+    let out = LinearOut {
+        config: a.config.display().to_string(),
+        airspeed_kt: a.speed,
+        altitude_ft: altitude,
+        trim_pitch_deg: t.pitch.to_degrees(),
+        trim_roll_deg: t.roll.to_degrees(),
+        azimuths_averaged: lm.azimuths,
+        reduced_dof: a.dof,
+        reduced: Matrices {
+            states: names.iter().map(|s| s.to_string()).collect(),
+            inputs: inputs.clone(),
+            a: rows(&ar),
+            b: rows(&br),
+        },
+        eigenvalues: eigs(&ar),
+        modes: ms
+            .into_iter()
+            .map(|m| ModeOut {
+                name: m.name,
+                real: m.real,
+                imag: m.imag,
+                frequency_rad_s: m.frequency_rad_s,
+                damping_ratio: m.damping_ratio,
+                period_s: m.period_s,
+                time_to_half_s: m.time_to_half_s,
+                time_to_double_s: m.time_to_double_s,
+                eigenvector: m.eigenvector.iter().map(|c| [c.re, c.im]).collect(),
+            })
+            .collect(),
+        characteristic_polynomial: characteristic_polynomial(&ar),
+        full: Matrices {
+            states: FULL_STATES.iter().map(|s| s.to_string()).collect(),
+            inputs,
+            a: rows(&lm.a),
+            b: rows(&lm.b),
+        },
+        full_eigenvalues: eigs(&lm.a),
+    };
+    std::fs::write(&a.out, serde_json::to_string_pretty(&out)? + "\n")
+        .with_context(|| format!("cannot write {}", a.out.display()))?;
+    Ok(out)
+}

@@ -1,0 +1,381 @@
+//! `rotorlab response`: the thesis's standard inputs from trim, nonlinear
+//! and reduced-linear side by side (Figures 16–20), as CSV and SVG.
+
+use crate::commands::linearize::trim_and_linearize;
+use anyhow::{bail, Context, Result};
+use nalgebra::DVector;
+use sim_core::inputs::Shape;
+use sim_core::Stick;
+use std::path::PathBuf;
+
+/// Which stick axis an input moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    Lon,
+    Lat,
+    Ped,
+    Col,
+}
+
+impl Axis {
+    /// Column of the linear model's B matrix ([xb xa xp xc]).
+    pub fn column(self) -> usize {
+        match self {
+            Axis::Lon => 0,
+            Axis::Lat => 1,
+            Axis::Ped => 2,
+            Axis::Col => 3,
+        }
+    }
+    pub fn stick(self, v: f64) -> Stick {
+        let mut s = Stick::default();
+        match self {
+            Axis::Lon => s.lon = v,
+            Axis::Lat => s.lat = v,
+            Axis::Ped => s.ped = v,
+            Axis::Col => s.col = v,
+        }
+        s
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Lon => "longitudinal",
+            Axis::Lat => "lateral",
+            Axis::Ped => "pedal",
+            Axis::Col => "collective",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputKind {
+    LongImpulse,
+    LatStep,
+    LatImpulse,
+    PedalDoublet,
+    CollStep,
+    Sweep,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ResponseArgs {
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    #[arg(long, default_value_t = 115.0)]
+    pub speed: f64,
+    #[arg(long)]
+    pub altitude_ft: Option<f64>,
+    #[arg(long, value_enum)]
+    pub input: InputKind,
+    /// Input amplitude (in); default 1 in (the thesis's tests).
+    #[arg(long)]
+    pub amplitude: Option<f64>,
+    /// Delay before the input (s); default 0.025 s.
+    #[arg(long)]
+    pub delay: Option<f64>,
+    /// Length of a step or of each doublet half (s); of the sweep for `sweep`.
+    #[arg(long)]
+    pub hold: Option<f64>,
+    /// Rise and fall times (s); default 0.025 s.
+    #[arg(long)]
+    pub rise: Option<f64>,
+    /// Run length (s); default the thesis's for each test.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Reduced linear model to compare against: 6, 10, 11 or 15 DOF.
+    #[arg(long, default_value_t = 6)]
+    pub dof: usize,
+    /// Output directory (created).
+    #[arg(long, default_value = "response")]
+    pub out: PathBuf,
+}
+
+/// The input shape, axis and run length for a test, with the thesis's
+/// parameters as defaults (`Long_Impulse.exc` … `Ped_Doublet.exc`).
+pub fn shape_for(a: &ResponseArgs, dt: f64) -> (Axis, Shape, f64) {
+    let amp = a.amplitude.unwrap_or(1.0);
+    let delay = a.delay.unwrap_or(0.025);
+    let rise = a.rise.unwrap_or(0.025);
+    match a.input {
+        InputKind::LongImpulse => (
+            Axis::Lon,
+            Shape::Impulse {
+                delay,
+                amplitude: amp,
+                width: a.hold.unwrap_or(dt),
+            },
+            a.duration.unwrap_or(60.0),
+        ),
+        InputKind::LatImpulse => (
+            Axis::Lat,
+            Shape::Impulse {
+                delay,
+                amplitude: amp,
+                width: a.hold.unwrap_or(dt),
+            },
+            a.duration.unwrap_or(30.0),
+        ),
+        InputKind::LatStep => (
+            Axis::Lat,
+            Shape::Step {
+                delay,
+                amplitude: amp,
+                duration: a.hold.unwrap_or(2.5),
+                rise,
+                fall: rise,
+            },
+            a.duration.unwrap_or(15.0),
+        ),
+        InputKind::PedalDoublet => (
+            Axis::Ped,
+            Shape::Doublet {
+                delay,
+                amplitude: amp,
+                duration: a.hold.unwrap_or(1.5),
+                rise,
+                fall: rise,
+                gap: 0.025,
+            },
+            a.duration.unwrap_or(20.0),
+        ),
+        InputKind::CollStep => (
+            Axis::Col,
+            Shape::Step {
+                delay,
+                amplitude: amp,
+                duration: a.hold.unwrap_or(5.0),
+                rise,
+                fall: rise,
+            },
+            a.duration.unwrap_or(10.0),
+        ),
+        InputKind::Sweep => {
+            let len = a.hold.unwrap_or(90.0);
+            (
+                Axis::Lon,
+                Shape::Chirp {
+                    delay,
+                    amplitude: a.amplitude.unwrap_or(0.25),
+                    duration: len,
+                    f0: 0.2,
+                    f1: 15.0,
+                    fade: 3.0,
+                },
+                a.duration.unwrap_or(len + delay + 5.0),
+            )
+        }
+    }
+}
+
+/// Time histories of (u v w p q r φ θ) and n_z, nonlinear and linear.
+///
+/// `nonlinear` is the trim value plus the response to the input: the run
+/// with the input minus the same run without it. That removes the rotor's
+/// periodic (4/rev) vibration and any residual drift of the trim, which the
+/// azimuth-averaged linear model does not contain; `nonlinear_raw` keeps
+/// the run as flown.
+#[derive(Debug, Clone)]
+pub struct Response {
+    pub axis: Axis,
+    pub time: Vec<f64>,
+    pub input: Vec<f64>,
+    pub nonlinear: Vec<[f64; 9]>,
+    pub nonlinear_raw: Vec<[f64; 9]>,
+    pub linear: Vec<[f64; 9]>,
+}
+
+pub const COLUMNS: [&str; 9] = [
+    "u_fps",
+    "v_fps",
+    "w_fps",
+    "p_dps",
+    "q_dps",
+    "r_dps",
+    "phi_deg",
+    "theta_deg",
+    "nz_g",
+];
+
+pub fn simulate(a: &ResponseArgs) -> Result<Response> {
+    let p = sim_core::config::load(&a.config)?;
+    let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
+    let (t, lm) = trim_and_linearize(&p, a.speed, altitude, 24)?;
+    let (ar, br, _) = lm.reduced(a.dof)?;
+    let mut m = sim_core::trim::trimmed_model(&p, &t);
+    let mut unforced = sim_core::trim::trimmed_model(&p, &t);
+    let dt = m.dt();
+    let (axis, shape, duration) = shape_for(a, dt);
+    shape
+        .validate()
+        .map_err(|e| anyhow::anyhow!("input shape: {e}"))?;
+    if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {
+        bail!("--duration must be between 0 and 3600 s, got {duration}");
+    }
+    let n = (duration / dt).round() as usize;
+    let g = p.gravity;
+    let d = f64::to_degrees;
+    let row = |m: &sim_core::Model, u: &Stick| {
+        let s = m.state();
+        let (v, w) = (s.velocity_body(), s.rates_body());
+        let (phi, theta, _) = s.euler();
+        let o = m.outputs(u);
+        // Normal load factor, positive up: −(ẇ + p v − q u)/g.
+        let nz = -(o.body_accel.z + w.x * v.y - w.y * v.x) / g;
+        [v.x, v.y, v.z, d(w.x), d(w.y), d(w.z), d(phi), d(theta), nz]
+    };
+    let (mut time, mut input, mut nl, mut raw) = (vec![], vec![], vec![], vec![]);
+    let x0 = row(&m, &Stick::default());
+    let zero = Stick::default();
+    for k in 0..=n {
+        let tk = k as f64 * dt;
+        let uk = shape.value(tk);
+        let stick = axis.stick(uk);
+        time.push(tk);
+        input.push(uk);
+        let (xf, xb) = (row(&m, &stick), row(&unforced, &zero));
+        raw.push(xf);
+        nl.push(std::array::from_fn(|i| x0[i] + xf[i] - xb[i]));
+        if k < n {
+            m.step(&stick)
+                .with_context(|| format!("nonlinear run stopped at {tk:.2} s"))?;
+            unforced
+                .step(&zero)
+                .with_context(|| format!("unforced run stopped at {tk:.2} s"))?;
+        }
+    }
+    // Linear: deviations from trim about the same trim values.
+    let us: Vec<Vec<f64>> = input
+        .iter()
+        .map(|&v| {
+            let mut u = vec![0.0; 4];
+            u[axis.column()] = v;
+            u
+        })
+        .collect();
+    let xs = sim_core::linear::simulate(&ar, &br, &us, dt);
+    let (u0, v0) = (x0[0], x0[1]);
+    let (p0, q0) = (x0[3].to_radians(), x0[4].to_radians());
+    let lin = xs
+        .iter()
+        .zip(&us)
+        .map(|(x, u): (&DVector<f64>, &Vec<f64>)| {
+            let xd = &ar * x + &br * DVector::from_column_slice(u);
+            // Δn_z from Δẇ + Δ(p v − q u), linearised about trim.
+            let daz = xd[2] + p0 * x[1] + v0 * x[3] - q0 * x[0] - u0 * x[4];
+            [
+                x0[0] + x[0],
+                x0[1] + x[1],
+                x0[2] + x[2],
+                x0[3] + d(x[3]),
+                x0[4] + d(x[4]),
+                x0[5] + d(x[5]),
+                x0[6] + d(x[6]),
+                x0[7] + d(x[7]),
+                x0[8] - daz / g,
+            ]
+        })
+        .collect();
+    Ok(Response {
+        axis,
+        time,
+        input,
+        nonlinear: nl,
+        nonlinear_raw: raw,
+        linear: lin,
+    })
+}
+
+pub fn run(a: &ResponseArgs) -> Result<Response> {
+    let r = simulate(a)?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create {}", a.out.display()))?;
+    let mut csv = String::from("time_s,input_in");
+    for pre in ["nl", "lin", "nl_raw"] {
+        for c in COLUMNS {
+            csv += &format!(",{pre}_{c}");
+        }
+    }
+    csv.push('\n');
+    for k in 0..r.time.len() {
+        let mut line = format!("{},{}", r.time[k], r.input[k]);
+        for v in r.nonlinear[k]
+            .iter()
+            .chain(r.linear[k].iter())
+            .chain(r.nonlinear_raw[k].iter())
+        {
+            line += &format!(",{v}");
+        }
+        csv += &line;
+        csv.push('\n');
+    }
+    let csv_path = a.out.join("response.csv");
+    std::fs::write(&csv_path, csv)
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    plot(&a.out.join("response.svg"), a, &r)?;
+    Ok(r)
+}
+
+fn plot(path: &std::path::Path, a: &ResponseArgs, r: &Response) -> Result<()> {
+    use crate::plot::{panels, Panel, Series};
+    let pair = |i: usize, label: &str| {
+        vec![
+            Series::line(
+                format!("{label} nonlinear"),
+                r.time
+                    .iter()
+                    .zip(&r.nonlinear)
+                    .map(|(t, x)| (*t, x[i]))
+                    .collect(),
+            ),
+            Series::limit(
+                format!("{label} linear ({}-DOF)", a.dof),
+                r.time
+                    .iter()
+                    .zip(&r.linear)
+                    .map(|(t, x)| (*t, x[i]))
+                    .collect(),
+            ),
+        ]
+    };
+    let mut att = pair(7, "pitch θ");
+    att.extend(pair(6, "roll φ"));
+    let mut rates = pair(4, "q");
+    rates.extend(pair(3, "p"));
+    rates.extend(pair(5, "r"));
+    let mut vel = pair(0, "u");
+    vel.extend(pair(1, "v"));
+    panels(
+        path,
+        &format!(
+            "{} input at {} kt: nonlinear against linear",
+            r.axis.name(),
+            a.speed
+        ),
+        "time (s)",
+        &[
+            Panel {
+                y_label: format!("{} stick (in)", r.axis.name()),
+                series: vec![Series::line(
+                    "input",
+                    r.time
+                        .iter()
+                        .copied()
+                        .zip(r.input.iter().copied())
+                        .collect(),
+                )],
+            },
+            Panel {
+                y_label: "attitude (deg)".into(),
+                series: att,
+            },
+            Panel {
+                y_label: "body rate (deg/s)".into(),
+                series: rates,
+            },
+            Panel {
+                y_label: "body velocity (ft/s)".into(),
+                series: vel,
+            },
+        ],
+    )
+}

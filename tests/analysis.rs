@@ -1,0 +1,97 @@
+//! The analysis commands against their acceptance numbers: linear against
+//! nonlinear within the FAA Part 60 short-term bands
+//! (`../shared/standards/sim-qualification-tolerances.md`), Bode exactness.
+
+use rotorlab::commands::response::{simulate, InputKind, ResponseArgs};
+use std::path::PathBuf;
+
+fn args(input: InputKind) -> ResponseArgs {
+    ResponseArgs {
+        config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
+        speed: 115.0,
+        altitude_ft: None,
+        input,
+        amplitude: None,
+        delay: None,
+        hold: None,
+        rise: None,
+        duration: Some(2.0),
+        dof: 6,
+        out: std::env::temp_dir(),
+    }
+}
+
+/// Largest |nonlinear − linear| over the run for column `c`.
+fn worst(r: &rotorlab::commands::response::Response, c: usize) -> f64 {
+    r.nonlinear
+        .iter()
+        .zip(&r.linear)
+        .map(|(a, b)| (a[c] - b[c]).abs())
+        .fold(0.0, f64::max)
+}
+
+fn check_bands(dof: usize, amplitude: f64, hold: Option<f64>) -> (f64, f64, f64) {
+    let mut a = args(InputKind::LongImpulse);
+    a.dof = dof;
+    a.amplitude = Some(amplitude);
+    a.hold = hold;
+    let r = simulate(&a).unwrap();
+    let (dtheta, dq, dnz) = (worst(&r, 7), worst(&r, 4), worst(&r, 8));
+    let peak_q = r
+        .nonlinear
+        .iter()
+        .map(|x| (x[4] - r.nonlinear[0][4]).abs())
+        .fold(0.0, f64::max);
+    eprintln!(
+        "115 kt, {dof}-DOF, {amplitude} in impulse for {}: |Δθ| {dtheta:.3}°, |Δq| {dq:.3}°/s, |Δn_z| {dnz:.4} g (peak q response {peak_q:.3}°/s)",
+        hold.map_or("one frame".to_string(), |h| format!("{h} s"))
+    );
+    assert!(
+        peak_q > 0.1,
+        "the impulse must move the aircraft for the check to mean anything"
+    );
+    // Short-term pitch response: ±1.5° pitch or ±2°/s pitch rate, and normal
+    // acceleration ±0.1 g, over the first 2 s.
+    assert!(dtheta < 1.5 || dq < 2.0, "pitch {dtheta}°, rate {dq}°/s");
+    assert!(dnz < 0.1, "normal acceleration {dnz} g");
+    (dtheta, dq, dnz)
+}
+
+#[test]
+fn linear_model_predicts_small_longitudinal_impulse_within_faa_short_term_bands() {
+    // The thesis's impulse (1 in for one frame) excites the rotor, so the
+    // reduced model that keeps flapping (10-DOF) is the one to judge it by.
+    check_bands(10, 1.0, None);
+    // The 6-DOF quasi-static model on a small, smooth impulse.
+    check_bands(6, 0.1, Some(0.5));
+}
+
+#[test]
+fn six_dof_quasi_static_model_cannot_follow_a_one_frame_impulse_in_nz() {
+    // Recorded limitation, so that it cannot change unnoticed: without flap
+    // dynamics the hub force of a 12 ms, 1 in impulse arrives at once.
+    let mut a = args(InputKind::LongImpulse);
+    a.dof = 6;
+    let r = simulate(&a).unwrap();
+    let dnz = worst(&r, 8);
+    eprintln!("6-DOF, thesis impulse: |Δn_z| {dnz:.3} g");
+    assert!(dnz > 0.1 && worst(&r, 7) < 1.5);
+}
+
+#[test]
+fn bode_of_a_known_second_order_system_is_exact() {
+    use nalgebra::DMatrix;
+    // ẍ + 2ζω ẋ + ω² x = ω² u, output x: |H| and ∠H in closed form.
+    let (wn, z) = (2.0, 0.3);
+    let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -wn * wn, -2.0 * z * wn]);
+    let b = DMatrix::from_row_slice(2, 1, &[0.0, wn * wn]);
+    let w: Vec<f64> = (0..60).map(|k| 0.1 * 10f64.powf(k as f64 / 20.0)).collect();
+    for (wk, db, ph) in sim_core::linear::bode(&a, &b, 0, 0, &w) {
+        let re = wn * wn - wk * wk;
+        let im = 2.0 * z * wn * wk;
+        let mag = wn * wn / (re * re + im * im).sqrt();
+        let phase = -im.atan2(re).to_degrees();
+        assert!((db - 20.0 * mag.log10()).abs() < 1e-9, "{wk}: {db}");
+        assert!((ph - phase).abs() < 1e-9, "{wk}: {ph} vs {phase}");
+    }
+}
