@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use rotorlab::commands::{bench, linearize, response, sim, trim};
+use rotorlab::commands::{bench, freq, linearize, response, sim, trim};
 
 #[derive(Parser)]
 #[command(
@@ -27,6 +27,8 @@ enum Command {
     Linearize(linearize::LinearizeArgs),
     /// Standard input from trim: nonlinear against linear (CSV and SVG).
     Response(response::ResponseArgs),
+    /// Frequency response: linear Bode and a nonlinear sweep (CSV and SVG).
+    Freq(freq::FreqArgs),
 }
 
 fn main() -> Result<()> {
@@ -119,6 +121,17 @@ fn main() -> Result<()> {
                 r.axis.name(),
                 r.time.len(),
                 r.time.last().copied().unwrap_or(0.0),
+                a.out.display()
+            );
+        }
+        Command::Freq(a) => {
+            let r = freq::run(&a)?;
+            let good = r.nonlinear.iter().filter(|q| q.3 > 0.6).count();
+            eprintln!(
+                "{} linear points, {} identified ({} with coherence > 0.6); written to {}/freq.csv and freq.svg",
+                r.linear.len(),
+                r.nonlinear.len(),
+                good,
                 a.out.display()
             );
         }

@@ -95,3 +95,50 @@ fn bode_of_a_known_second_order_system_is_exact() {
         assert!((ph - phase).abs() < 1e-9, "{wk}: {ph} vs {phase}");
     }
 }
+
+#[test]
+fn sweep_identification_matches_the_linear_model_in_the_handling_band() {
+    use rotorlab::commands::freq::{compute, FreqArgs, InputAxis, Output};
+    let a = FreqArgs {
+        config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
+        speed: 115.0,
+        input: InputAxis::Lon,
+        output: Output::Theta,
+        dof: 10,
+        amplitude: 0.2,
+        sweep_s: 240.0,
+        out: std::env::temp_dir(),
+    };
+    let r = compute(&a).unwrap();
+    let near = |w: f64| {
+        r.linear
+            .iter()
+            .min_by(|x, y| (x.0 - w).abs().total_cmp(&(y.0 - w).abs()))
+            .copied()
+            .unwrap()
+    };
+    let mut n = 0;
+    let (mut worst_db, mut worst_deg) = (0.0f64, 0.0f64);
+    for &(w, db, ph, _) in r
+        .nonlinear
+        .iter()
+        .filter(|q| (2.0..=8.0).contains(&q.0) && q.3 > 0.9)
+    {
+        let (_, ldb, lph) = near(w);
+        let mut d = ph - lph;
+        while d > 180.0 {
+            d -= 360.0;
+        }
+        while d < -180.0 {
+            d += 360.0;
+        }
+        worst_db = worst_db.max((db - ldb).abs());
+        worst_deg = worst_deg.max(d.abs());
+        n += 1;
+    }
+    eprintln!(
+        "θ/lon, 2–8 rad/s: {n} points, worst |ΔdB| {worst_db:.2}, worst |Δphase| {worst_deg:.1}°"
+    );
+    assert!(n > 20);
+    assert!(worst_db < 2.0 && worst_deg < 15.0);
+}

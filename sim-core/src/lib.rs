@@ -38,6 +38,7 @@ pub mod params;
 pub mod quantity;
 pub mod rotor;
 pub mod section;
+pub mod spectral;
 pub mod stabilizer;
 pub mod state;
 pub mod table;
