@@ -132,7 +132,7 @@ pub fn compute(a: &FreqArgs) -> Result<FreqResult> {
         let x = [v.x, v.y, v.z, r.x, r.y, r.z, phi, theta];
         let mut stick = Stick {
             lon: 3.0 * (theta - theta0) + 1.5 * r.y,
-            lat: -1.0 * (phi - phi0) - 0.3 * r.x,
+            lat: -(phi - phi0) - 0.3 * r.x,
             ped: -0.5 * (psi - psi0) - 1.0 * r.z,
             col: 0.0,
         };
