@@ -176,12 +176,13 @@ pub fn section_load(
     let mach = v / sound_speed;
     let c = tables.coeffs(alpha, mach);
     let q = 0.5 * rho * v2;
-    let (dy, dz) = (wy / v, wz / v);
-    let l = q * chord * c.cl * lift_factor;
-    let d = q * chord * c.cd;
+    // With the wind direction d = w/|w|: drag q c c_d d, lift q c c_l (d_z, −d_y).
+    // Folding 1/|w| into q avoids a division: q/|w| = ½ρ|w|.
+    let k = 0.5 * rho * v * chord;
+    let cl = c.cl * lift_factor;
     SectionLoad {
-        fy: d * dy + l * dz,
-        fz: d * dz - l * dy,
+        fy: k * (c.cd * wy + cl * wz),
+        fz: k * (c.cd * wz - cl * wy),
         mx: q * chord * chord * c.cm,
         alpha: wrap_pi(alpha),
         mach,

@@ -75,7 +75,11 @@ impl TailRotorParams {
         let ct_of = |lam: f64| (a1 * theta + a2 * self.twist - a3 * lam) / den;
         // Newton on g(λi) = 2λi√(μ²+λ²) − C_T(λ).
         let c0 = ct_of(mu_z);
-        let mut li = (c0.abs() * 0.5).sqrt().copysign(c0).clamp(-0.2, 0.2);
+        // Start from the Glauert estimate with the hover inflow as the
+        // axial part: within a few per cent from hover to high μ.
+        let hover = (c0.abs() * 0.5).sqrt();
+        let mut li = (c0 / (2.0 * (mu * mu + (mu_z.abs() + hover).powi(2)).sqrt().max(1e-6)))
+            .clamp(-0.2, 0.2);
         for _ in 0..30 {
             let lam = mu_z + li;
             let s = (mu * mu + lam * lam).sqrt().max(1e-6);
