@@ -367,7 +367,7 @@ impl LinearModel {
 }
 
 /// One eigen-mode.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Mode {
     pub name: String,
     pub real: f64,
@@ -379,7 +379,8 @@ pub struct Mode {
     /// Time to half (stable) or double (unstable) amplitude (s).
     pub time_to_half_s: Option<f64>,
     pub time_to_double_s: Option<f64>,
-    pub eigenvector: Vec<Complex<f64>>,
+    /// Unit eigenvector over the model's states, as [re, im] pairs.
+    pub eigenvector: Vec<[f64; 2]>,
 }
 
 /// Eigenvalues and unit eigenvectors (by inverse iteration) of `a`.
@@ -464,7 +465,7 @@ pub fn modes(a: &DMatrix<f64>, speed: f64) -> Vec<Mode> {
                 period_s: osc.then(|| std::f64::consts::TAU / l.im),
                 time_to_half_s: (l.re < 0.0).then(|| ln2 / -l.re),
                 time_to_double_s: (l.re > 0.0).then(|| ln2 / l.re),
-                eigenvector: v,
+                eigenvector: v.iter().map(|c| [c.re, c.im]).collect(),
             }
         })
         .collect();

@@ -186,27 +186,36 @@ impl Evaluator<'_> {
                 return ([f64::NAN; 6], *m.state());
             }
         }
-        let mut acc = [0.0; 6];
-        let n = self.opts.average_revs * self.patience * spr;
-        for _ in 0..n {
-            if m.step(&u).is_err() {
-                return ([f64::NAN; 6], *m.state());
-            }
-            let o = m.outputs(&u);
-            let a = [
-                o.body_accel.x,
-                o.body_accel.y,
-                o.body_accel.z,
-                o.body_ang_accel.x,
-                o.body_ang_accel.y,
-                o.body_ang_accel.z,
-            ];
-            for k in 0..6 {
-                acc[k] += a[k] / n as f64;
-            }
+        match average_accelerations(&mut m, self.opts.average_revs * self.patience) {
+            Some(acc) => (acc, *m.state()),
+            None => ([f64::NAN; 6], *m.state()),
         }
-        (acc, *m.state())
     }
+}
+
+/// Body accelerations (u̇ v̇ ẇ in ft/s², ṗ q̇ ṙ in rad/s²) averaged over
+/// `revs` whole revolutions of `m`'s current mode, stepping it with zero
+/// pilot input; `None` if a step fails.
+pub fn average_accelerations(m: &mut Model, revs: usize) -> Option<[f64; 6]> {
+    let u = Stick::default();
+    let n = revs * m.params().steps_per_rev;
+    let mut acc = [0.0; 6];
+    for _ in 0..n {
+        m.step(&u).ok()?;
+        let o = m.outputs(&u);
+        let a = [
+            o.body_accel.x,
+            o.body_accel.y,
+            o.body_accel.z,
+            o.body_ang_accel.x,
+            o.body_ang_accel.y,
+            o.body_ang_accel.z,
+        ];
+        for k in 0..6 {
+            acc[k] += a[k] / n as f64;
+        }
+    }
+    Some(acc)
 }
 
 fn stick_of(x: &[f64; 6]) -> Stick {

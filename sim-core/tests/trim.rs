@@ -16,23 +16,7 @@ fn recheck(p: &sim_core::Params, t: &TrimResult) -> f64 {
     for _ in 0..8 * spr {
         m.step(&Stick::default()).unwrap();
     }
-    let n = 4 * spr;
-    let mut acc = [0.0f64; 6];
-    for _ in 0..n {
-        m.step(&Stick::default()).unwrap();
-        let o = m.outputs(&Stick::default());
-        let a = [
-            o.body_accel.x,
-            o.body_accel.y,
-            o.body_accel.z,
-            o.body_ang_accel.x,
-            o.body_ang_accel.y,
-            o.body_ang_accel.z,
-        ];
-        for k in 0..6 {
-            acc[k] += a[k] / n as f64;
-        }
-    }
+    let acc = average_accelerations(&mut m, 4).expect("held flight from a trim");
     acc.iter().fold(0.0, |m, v| m.max(v.abs()))
 }
 

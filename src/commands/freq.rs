@@ -137,24 +137,7 @@ pub fn compute(a: &FreqArgs) -> Result<FreqResult> {
             col: 0.0,
         };
         let sw = sweep.value(k as f64 * dt);
-        let total = match axis {
-            Axis::Lon => {
-                stick.lon += sw;
-                stick.lon
-            }
-            Axis::Lat => {
-                stick.lat += sw;
-                stick.lat
-            }
-            Axis::Ped => {
-                stick.ped += sw;
-                stick.ped
-            }
-            Axis::Col => {
-                stick.col += sw;
-                stick.col
-            }
-        };
+        let total = axis.add_to(&mut stick, sw);
         us.push(total);
         ys.push(x[out_ix]);
         rs.push(sw);

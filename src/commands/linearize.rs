@@ -5,7 +5,7 @@ use anyhow::{bail, Context, Result};
 use nalgebra::DMatrix;
 use serde::Serialize;
 use sim_core::linear::{
-    characteristic_polynomial, linearize, modes, LinearModel, FULL_STATES, INPUTS,
+    characteristic_polynomial, linearize, modes, LinearModel, Mode, FULL_STATES, INPUTS,
 };
 use sim_core::trim::{trim, TrimCondition, TrimOptions, TrimResult, KT_TO_FPS};
 use sim_core::Params;
@@ -39,20 +39,6 @@ pub struct Matrices {
 }
 
 #[derive(Debug, Serialize)]
-pub struct ModeOut {
-    pub name: String,
-    pub real: f64,
-    pub imag: f64,
-    pub frequency_rad_s: f64,
-    pub damping_ratio: f64,
-    pub period_s: Option<f64>,
-    pub time_to_half_s: Option<f64>,
-    pub time_to_double_s: Option<f64>,
-    /// Eigenvector over the reduced states, [re, im] pairs.
-    pub eigenvector: Vec<[f64; 2]>,
-}
-
-#[derive(Debug, Serialize)]
 pub struct LinearOut {
     pub config: String,
     pub airspeed_kt: f64,
@@ -64,7 +50,7 @@ pub struct LinearOut {
     /// Reduced model.
     pub reduced: Matrices,
     pub eigenvalues: Vec<[f64; 2]>,
-    pub modes: Vec<ModeOut>,
+    pub modes: Vec<Mode>,
     /// det(sI − A) coefficients, highest power first.
     pub characteristic_polynomial: Vec<f64>,
     pub full: Matrices,
@@ -143,20 +129,7 @@ pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
             b: rows(&br),
         },
         eigenvalues: eigs(&ar),
-        modes: ms
-            .into_iter()
-            .map(|m| ModeOut {
-                name: m.name,
-                real: m.real,
-                imag: m.imag,
-                frequency_rad_s: m.frequency_rad_s,
-                damping_ratio: m.damping_ratio,
-                period_s: m.period_s,
-                time_to_half_s: m.time_to_half_s,
-                time_to_double_s: m.time_to_double_s,
-                eigenvector: m.eigenvector.iter().map(|c| [c.re, c.im]).collect(),
-            })
-            .collect(),
+        modes: ms,
         characteristic_polynomial: characteristic_polynomial(&ar),
         full: Matrices {
             states: FULL_STATES.iter().map(|s| s.to_string()).collect(),

@@ -29,13 +29,19 @@ impl Axis {
     }
     pub fn stick(self, v: f64) -> Stick {
         let mut s = Stick::default();
-        match self {
-            Axis::Lon => s.lon = v,
-            Axis::Lat => s.lat = v,
-            Axis::Ped => s.ped = v,
-            Axis::Col => s.col = v,
-        }
+        self.add_to(&mut s, v);
         s
+    }
+    /// Add `v` to this axis of `s`; returns the axis's new value.
+    pub fn add_to(self, s: &mut Stick, v: f64) -> f64 {
+        let axis = match self {
+            Axis::Lon => &mut s.lon,
+            Axis::Lat => &mut s.lat,
+            Axis::Ped => &mut s.ped,
+            Axis::Col => &mut s.col,
+        };
+        *axis += v;
+        *axis
     }
     pub fn name(self) -> &'static str {
         match self {
