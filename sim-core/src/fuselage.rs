@@ -90,9 +90,14 @@ impl FuselageParams {
             q * self.yaw.eval(beta),
         );
         let vhat = v * (1.0 / vv);
-        let (sa, ca) = alpha.sin_cos();
-        // Perpendicular to the flow's projection on the x–z plane, "up".
-        let lift_dir = Vec3::new(sa, 0.0, -ca);
+        // Perpendicular to the flow's projection on the x–z plane, "up":
+        // (sin α, 0, −cos α) with α = atan2(w, u), without the trigonometry.
+        let vxz = (v.x * v.x + v.z * v.z).sqrt();
+        let lift_dir = if vxz > 1e-9 {
+            Vec3::new(v.z / vxz, 0.0, -v.x / vxz)
+        } else {
+            Vec3::new(0.0, 0.0, -1.0)
+        };
         let force = lift_dir * lift - vhat * drag + Vec3::Y * side;
         AeroLoads {
             force,

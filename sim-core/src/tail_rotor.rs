@@ -61,33 +61,37 @@ impl TailRotorParams {
     pub fn loads(&self, theta: f64, v: Vec3, rho: f64) -> TailRotorLoads {
         let vr = self.rotor_from_body.mul_vec(v);
         let tip = self.omega * self.radius;
-        let mu = (vr.x * vr.x + vr.y * vr.y).sqrt() / tip;
-        let mu_z = vr.z / tip; // moving along the thrust axis adds inflow
+        let inv_tip = 1.0 / tip;
+        let mu = (vr.x * vr.x + vr.y * vr.y).sqrt() * inv_tip;
+        let mu_z = vr.z * inv_tip; // moving along the thrust axis adds inflow
         let sigma = self.solidity();
         let b = self.tip_loss;
+        let (b2, mu2) = (b * b, mu * mu);
         let k = 0.5 * sigma * self.lift_slope;
-        let a1 = k * (b.powi(3) / 3.0 + 0.5 * b * mu * mu);
-        let a2 = k * (b.powi(4) / 4.0 + 0.25 * b * b * mu * mu);
-        let a3 = k * 0.5 * b * b;
-        let norm = rho * std::f64::consts::PI * self.radius.powi(2) * tip * tip;
+        let a1 = k * (b2 * b * (1.0 / 3.0) + 0.5 * b * mu2);
+        let a2 = k * (b2 * b2 * 0.25 + 0.25 * b2 * mu2);
+        let a3 = k * 0.5 * b2;
+        let norm = rho * std::f64::consts::PI * self.radius * self.radius * tip * tip;
         // δ3 feedback makes C_T implicit but linear: solve it in closed form.
-        let den = 1.0 - a1 * self.tan_delta3 * self.coning_per_thrust * norm;
-        let ct_of = |lam: f64| (a1 * theta + a2 * self.twist - a3 * lam) / den;
+        let inv_den = 1.0 / (1.0 - a1 * self.tan_delta3 * self.coning_per_thrust * norm);
+        let c_fixed = (a1 * theta + a2 * self.twist) * inv_den;
+        let c_lam = a3 * inv_den;
+        let ct_of = |lam: f64| c_fixed - c_lam * lam;
         // Newton on g(λi) = 2λi√(μ²+λ²) − C_T(λ).
         let c0 = ct_of(mu_z);
         // Start from the Glauert estimate with the hover inflow as the
         // axial part: within a few per cent from hover to high μ.
         let hover = (c0.abs() * 0.5).sqrt();
-        let mut li = (c0 / (2.0 * (mu * mu + (mu_z.abs() + hover).powi(2)).sqrt().max(1e-6)))
-            .clamp(-0.2, 0.2);
+        let mut li =
+            (c0 / (2.0 * (mu2 + (mu_z.abs() + hover).powi(2)).sqrt().max(1e-6))).clamp(-0.2, 0.2);
         for _ in 0..30 {
             let lam = mu_z + li;
-            let s = (mu * mu + lam * lam).sqrt().max(1e-6);
+            let s = (mu2 + lam * lam).sqrt().max(1e-6);
             let g = 2.0 * li * s - ct_of(lam);
-            let dg = 2.0 * s + 2.0 * li * lam / s + a3 / den;
+            let dg = 2.0 * s + 2.0 * li * lam / s + c_lam;
             let step = g / dg;
             li -= step.clamp(-0.05, 0.05);
-            if step.abs() < 1e-11 {
+            if step.abs() < 1e-10 {
                 break;
             }
         }
@@ -95,12 +99,13 @@ impl TailRotorParams {
         let ct = ct_of(lam);
         let vh = (vr.x * vr.x + vr.y * vr.y + vr.z * vr.z).sqrt();
         let blockage = self.blockage_low
-            + (self.blockage_high - self.blockage_low) * (vh / self.blockage_speed).min(1.0);
+            + (self.blockage_high - self.blockage_low)
+                * (vh * (1.0 / self.blockage_speed)).min(1.0);
         let thrust = ct * norm * blockage;
         let alpha_mean = 6.0 * ct / (sigma * self.lift_slope);
         let [d0, d1, d2] = self.drag_poly;
         let delta = d0 + d1 * alpha_mean + d2 * alpha_mean * alpha_mean;
-        let cq = lam * ct + sigma * delta * (1.0 + mu * mu) / 8.0;
+        let cq = lam * ct + sigma * delta * (1.0 + mu2) * 0.125;
         let torque = cq * norm * self.radius;
         let axis = self.rotor_from_body.tmul_vec(Vec3::Z);
         let force = axis * thrust;
