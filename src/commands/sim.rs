@@ -3,7 +3,8 @@
 
 use crate::history;
 use anyhow::{bail, Context, Result};
-use sim_core::{Model, Stick};
+use sim_core::state::N_STATES;
+use sim_core::{Model, StateVector, Stick};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
@@ -28,9 +29,87 @@ pub struct SimArgs {
     /// Start from the config's level-flight guess instead of a trim.
     #[arg(long)]
     pub untrimmed: bool,
+    /// Start from a state saved by `--save-state` (with its trim offsets).
+    #[arg(long, conflicts_with_all = ["speed", "untrimmed"])]
+    pub state: Option<PathBuf>,
+    /// Save the final state here (JSON), to continue a run later.
+    #[arg(long)]
+    pub save_state: Option<PathBuf>,
     /// Pilot stick held for the whole run, inches added to trim: lat,lon,col,ped.
     #[arg(long, value_delimiter = ',', num_args = 4)]
     pub stick: Option<Vec<f64>>,
+}
+
+/// A whole model state on disk: the thesis's saveic/restoreic across runs.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SavedState {
+    pub format: u32,
+    pub config: String,
+    pub time_s: f64,
+    /// Trim offsets (inches): lat, lon, col, ped.
+    pub trim_in: [f64; 4],
+    /// Named slots of the state vector.
+    pub names: Vec<String>,
+    pub values: Vec<f64>,
+}
+
+impl SavedState {
+    pub fn of(m: &Model, config: &std::path::Path) -> Self {
+        let s = m.state();
+        let t = m.trim();
+        SavedState {
+            format: 1,
+            config: config.display().to_string(),
+            time_s: s.time,
+            trim_in: [t.lat, t.lon, t.col, t.ped],
+            names: (0..N_STATES).map(StateVector::name).collect(),
+            values: s.x.to_vec(),
+        }
+    }
+
+    /// Read a saved state, checking its layout, into `m`.
+    pub fn load_into(path: &std::path::Path, m: &mut Model) -> Result<()> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let saved: SavedState = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a saved rotorlab state", path.display()))?;
+        if saved.format != 1 {
+            bail!(
+                "{}: state format {} is not supported (expected 1)",
+                path.display(),
+                saved.format
+            );
+        }
+        if saved.values.len() != N_STATES
+            || saved
+                .names
+                .iter()
+                .enumerate()
+                .any(|(i, n)| *n != StateVector::name(i))
+        {
+            bail!(
+                "{}: the state layout does not match this build of rotorlab",
+                path.display()
+            );
+        }
+        if let Some(i) = saved.values.iter().position(|v| !v.is_finite()) {
+            bail!(
+                "{}: `{}` is not a finite number",
+                path.display(),
+                saved.names[i]
+            );
+        }
+        let mut s = StateVector {
+            time: 0.0,
+            ..StateVector::default()
+        };
+        s.x.copy_from_slice(&saved.values);
+        let [lat, lon, col, ped] = saved.trim_in;
+        m.set_trim(Stick { lat, lon, col, ped });
+        m.set_state(s);
+        Ok(())
+    }
 }
 
 /// What a run did.
@@ -98,7 +177,14 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         },
         None => Stick::default(),
     };
-    let (mut m, trim) = initial_model(p, a.speed, a.untrimmed)?;
+    let (mut m, trim) = match &a.state {
+        Some(path) => {
+            let mut m = Model::new(p);
+            SavedState::load_into(path, &mut m)?;
+            (m, None)
+        }
+        None => initial_model(p, a.speed, a.untrimmed)?,
+    };
     let steps = (a.duration / m.dt()).round() as u64;
     let mut out: Option<Box<dyn Write>> = match &a.csv {
         Some(path) => {
@@ -121,6 +207,11 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
     }
     if let Some(w) = out.as_mut() {
         w.flush()?;
+    }
+    if let Some(path) = &a.save_state {
+        let saved = SavedState::of(&m, &a.config);
+        std::fs::write(path, serde_json::to_string_pretty(&saved)? + "\n")
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(SimSummary {
         frames: m.frame(),
