@@ -258,26 +258,40 @@ pub fn evaluate(
             // cos and sin of ψ_i + φ_sp by the angle-sum identities.
             let (c_ph, s_ph) = (cp * cp_phase - sp * sp_phase, sp * cp_phase + cp * sp_phase);
             let cyclic = -swash.a1s * c_ph - swash.b1s * s_ph;
+            // The strip velocity is v_h + s v_e, so its chord and normal
+            // components are linear in s: project once per blade.
+            let (air_c, air_n) = (
+                wind_s.dot(c_hat) - v_h.dot(c_hat),
+                wind_s.dot(n_hat) - v_h.dot(n_hat),
+            );
+            let (ve_c, ve_n) = (v_e.dot(c_hat), v_e.dot(n_hat));
+            // Induced flow is along −ẑ: ẑ·ĉ = 0, ẑ·n̂ = cos β.
+            let (zc, zn) = (z.dot(c_hat), z.dot(n_hat));
+            let (mut fc, mut fn_, mut fc_s, mut fn_s) = (0.0, 0.0, 0.0, 0.0);
             for g in &rot.segments {
-                let v_k = v_h + v_e * g.s;
-                let lam_k = p.inflow.local(&lam, g.r / rot.radius, psi_i);
-                let w = wind_s - v_k - z * (lam_k * tip_speed);
+                let lam_k = p.inflow.local(&lam, g.r / rot.radius, psi_i) * tip_speed;
+                let wy = air_c - ve_c * g.s - zc * lam_k;
+                let wz = air_n - ve_n * g.s - zn * lam_k;
                 let theta = swash.collective + g.twist + cyclic;
                 let s = section_load(
                     &rot.airfoil,
-                    w.dot(c_hat),
-                    w.dot(n_hat),
+                    wy,
+                    wz,
                     theta,
                     rot.chord,
                     air.rho,
                     air.sound_speed,
                     g.lift_factor,
                 );
-                let f = (c_hat * s.fy + n_hat * s.fz) * g.width;
-                f0a += f;
-                f1a += f * g.s;
+                let (fy, fz) = (s.fy * g.width, s.fz * g.width);
+                fc += fy;
+                fn_ += fz;
+                fc_s += fy * g.s;
+                fn_s += fz * g.s;
                 torque_e += s.mx * g.width;
             }
+            f0a = c_hat * fc + n_hat * fn_;
+            f1a = c_hat * fc_s + n_hat * fn_s;
             thrust += f0a.z;
             let m_hub = rho_h.cross(f0a) + e_hat.cross(f1a) + e_hat * torque_e;
             aero_torque -= m_hub.z;
@@ -385,17 +399,8 @@ pub fn evaluate(
         ];
         bl.d_beta = m.s2;
         bl.d_zeta = m.s2 * cb * cb;
-        *bl = BladeEval {
-            e0,
-            e1,
-            torque_e,
-            h,
-            rho_h,
-            e_hat,
-            n_hat,
-            e_z,
-            ..*bl
-        };
+        (bl.e0, bl.e1, bl.torque_e, bl.h, bl.rho_h) = (e0, e1, torque_e, h, rho_h);
+        (bl.e_hat, bl.n_hat, bl.e_z) = (e_hat, n_hat, e_z);
 
         // Tip position for the tip-path plane.
         if want_tpp {
