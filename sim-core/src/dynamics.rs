@@ -234,8 +234,8 @@ pub fn evaluate(
         let zeta = x[blade(i, 1)];
         let bd = x[blade(i, 2)];
         let zd = x[blade(i, 3)];
-        let (sb, cb) = beta.sin_cos();
-        let (sz, cz) = zeta.sin_cos();
+        let (sb, cb) = crate::fastmath::sin_cos(beta);
+        let (sz, cz) = crate::fastmath::sin_cos(zeta);
         let e_hat = to_s(cb * cz, cb * sz, sb);
         let e_z = to_s(-cb * sz, cb * cz, 0.0);
         let n_hat = to_s(-sb * cz, -sb * sz, cb);

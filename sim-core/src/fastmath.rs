@@ -64,8 +64,54 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     }
 }
 
+/// `(sin x, cos x)`, by Taylor polynomials (Horner) for |x| ≤ 0.5 — flap and
+/// lag angles live there — and by the platform otherwise. The truncation
+/// error is below 3e-17; the result differs from libm by at most an ulp or so.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() > 0.5 {
+        return x.sin_cos();
+    }
+    let z = x * x;
+    // Taylor coefficients, highest order first (Horner in z = x²).
+    const S: [f64; 7] = [
+        1.0 / 6_227_020_800.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 362_880.0,
+        -1.0 / 5_040.0,
+        1.0 / 120.0,
+        -1.0 / 6.0,
+        1.0,
+    ];
+    const C: [f64; 8] = [
+        -1.0 / 87_178_291_200.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 40_320.0,
+        -1.0 / 720.0,
+        1.0 / 24.0,
+        -0.5,
+        1.0,
+    ];
+    let s = x * S.iter().fold(0.0, |acc, k| acc * z + k);
+    let c = C.iter().fold(0.0, |acc, k| acc * z + k);
+    (s, c)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn small_angle_sin_cos_matches_libm() {
+        let mut worst: f64 = 0.0;
+        for k in -5000..=5000 {
+            let x = k as f64 * 1e-4 * 0.9999;
+            let (s, c) = super::sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+        }
+        assert!(worst < 4e-16, "worst {worst:e}");
+        assert_eq!(super::sin_cos(2.0), 2.0f64.sin_cos());
+    }
+
     #[test]
     fn matches_libm_atan2() {
         let mut worst: f64 = 0.0;
