@@ -206,7 +206,6 @@ pub fn evaluate(
 
     let mut a = [[0.0; NC]; NC];
     let mut rc = [0.0; NC];
-    let mut blades = [BladeEval::default(); MAX_BLADES];
     let mut thrust = 0.0;
     let mut aero_torque = 0.0;
     let mut hub_moment_aero = Vec3::ZERO;
@@ -224,7 +223,13 @@ pub fn evaluate(
     let (s_step, c_step) = (std::f64::consts::TAU / nb as f64).sin_cos();
     let (sp_phase, cp_phase) = rot.swash_phase.sin_cos();
     let (mut sp, mut cp) = psi.sin_cos();
-    for (i, bl) in blades.iter_mut().enumerate().take(nb) {
+    // Built in place, blade by blade: no zeroing and rewriting of the array.
+    let blades: [BladeEval; MAX_BLADES] = std::array::from_fn(|i| {
+        if i >= nb {
+            return BladeEval::default();
+        }
+        let mut slot = BladeEval::default();
+        let bl = &mut slot;
         if i > 0 {
             (sp, cp) = (sp * c_step + cp * s_step, cp * c_step - sp * s_step);
         }
@@ -413,7 +418,8 @@ pub fn evaluate(
             tips[i] = c_sb.tmul_vec(r_hub + tip);
             azimuths[i] = psi_i;
         }
-    }
+        slot
+    });
     let nbf = nb as f64;
     let tpp = [eta0 / nbf, -2.0 * eta_c / nbf, -2.0 * eta_s / nbf];
 
