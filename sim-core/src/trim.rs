@@ -17,6 +17,9 @@ use crate::params::Params;
 use crate::state::*;
 use crate::vec3::{Quat, Vec3};
 
+/// Largest airspeed step of the cold-start continuation from hover (kt).
+pub const CONTINUATION_STEP_KT: f64 = 30.0;
+
 /// Knots to ft/s (thesis `k2f`).
 pub const KT_TO_FPS: f64 = 6076.115 / 3600.0;
 
@@ -303,6 +306,25 @@ pub fn trim(
     }
     let rho = crate::atmosphere::standard(cond.altitude_ft).rho;
     body_velocity(cond, rho, 0.0, 0.0)?;
+    // From a cold start, walk up from hover in steps of at most 30 kt: each
+    // trim starts from the last, where Newton's first Jacobian is reliable.
+    if guess.is_none() && cond.airspeed_kt > CONTINUATION_STEP_KT {
+        let steps = (cond.airspeed_kt / CONTINUATION_STEP_KT).ceil() as usize;
+        let mut prev: Option<TrimResult> = None;
+        for k in 0..steps {
+            let kt = cond.airspeed_kt * k as f64 / steps as f64;
+            let c = TrimCondition {
+                airspeed_kt: kt,
+                ..*cond
+            };
+            let t = trim(params, &c, prev.as_ref(), opts)?;
+            if !t.converged {
+                return Ok(t);
+            }
+            prev = Some(t);
+        }
+        return trim(params, cond, prev.as_ref(), opts);
+    }
     let mut ev = Evaluator {
         params,
         cond: *cond,

@@ -120,3 +120,53 @@ fn bad_trim_requests_are_errors() {
     };
     assert!(trim(&p, &nan, None, &TrimOptions::default()).is_err());
 }
+
+#[test]
+fn cold_start_trims_and_climb_power_follows_energy() {
+    // A cold start at speed walks up from hover (regression: at 80 kt the
+    // first Newton step from the config's trim offsets used to run away).
+    let p = psh();
+    let level = trim(
+        &p,
+        &TrimCondition::level(80.0, 90.0),
+        None,
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    assert!(level.converged, "{:?}", level.message);
+    // Climbing at V_z needs about W·V_z more power (ft·lb/s), descending
+    // less; within 20 %, since attitude, fuselage drag and profile power
+    // change with the flight path (measured +12 % and +5 %).
+    // Main plus tail rotor power averaged over one revolution, body held.
+    let power = |t: &TrimResult| {
+        let mut m = trimmed_model(&p, t);
+        m.set_body_mode(BodyMode::Held);
+        let n = m.params().steps_per_rev;
+        (0..n)
+            .map(|_| {
+                m.step(&Stick::default()).unwrap();
+                let o = m.outputs(&Stick::default());
+                o.shaft_power + o.tail_rotor.power
+            })
+            .sum::<f64>()
+            / n as f64
+    };
+    let p0 = power(&level);
+    let weight = p.gross_mass() * p.gravity;
+    for fpm in [1000.0, -1000.0] {
+        let c = TrimCondition {
+            climb_fpm: fpm,
+            ..TrimCondition::level(80.0, 90.0)
+        };
+        let t = trim(&p, &c, Some(&level), &TrimOptions::default()).unwrap();
+        assert!(t.converged, "{fpm} ft/min: {:?}", t.message);
+        let dp = power(&t) - p0;
+        let ideal = weight * fpm / 60.0;
+        eprintln!(
+            "{fpm:+} ft/min at 80 kt: Δpower {:.0} hp, W·V_z {:.0} hp",
+            dp / 550.0,
+            ideal / 550.0
+        );
+        assert!((dp / ideal - 1.0).abs() < 0.2, "{dp} vs {ideal}");
+    }
+}

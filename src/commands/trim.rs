@@ -15,13 +15,13 @@ pub struct TrimArgs {
     #[arg(long, default_value = "0:140:5")]
     pub speeds: String,
     /// Rate of climb (ft/min); negative descends.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub climb_fpm: f64,
     /// Pressure altitude (ft); default: the config's initial altitude.
     #[arg(long)]
     pub altitude_ft: Option<f64>,
     /// Horizontal flight-path angle relative to the nose (deg, + right).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub track_deg: f64,
     /// Write the sweep here (JSON).
     #[arg(long, default_value = "trim.json")]
