@@ -7,7 +7,8 @@ use std::path::PathBuf;
 fn args(csv: PathBuf, duration: f64) -> SimArgs {
     SimArgs {
         config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
-        duration,
+        duration: Some(duration),
+        script: None,
         csv: Some(csv),
         steps_per_rev: None,
         speed: None,
@@ -73,4 +74,31 @@ fn bad_arguments_are_errors() {
     let mut a = args(tmp("z.csv"), 1.0);
     a.state = Some(tmp("missing.json"));
     assert!(run(&a).unwrap_err().to_string().contains("cannot read"));
+}
+
+#[test]
+fn thesis_maneuver_scripts_load_and_fly() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/maneuvers");
+    for name in ["long-impulse", "lat-step", "lat-impulse", "pedal-doublet"] {
+        let mut a = args(tmp(&format!("{name}.csv")), 3.0);
+        a.stick = None;
+        a.script = Some(dir.join(format!("{name}.toml")));
+        run(&a).unwrap_or_else(|e| panic!("{name}: {e:#}"));
+        let text = std::fs::read_to_string(a.csv.as_ref().unwrap()).unwrap();
+        // The scripted axis moves off trim at some row.
+        let col = match name {
+            "long-impulse" => "stick_lon_in",
+            "pedal-doublet" => "stick_ped_in",
+            _ => "stick_lat_in",
+        };
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let c = header.iter().position(|h| *h == col).unwrap();
+        let vals: Vec<f64> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(c).unwrap().parse().unwrap())
+            .collect();
+        let moved = vals.iter().map(|v| (v - vals[0]).abs()).fold(0.0, f64::max);
+        assert!((moved - 1.0).abs() < 1e-9, "{name}: stick moved {moved} in");
+    }
 }

@@ -33,6 +33,7 @@ pub mod inflow;
 pub mod inputs;
 pub mod interference;
 pub mod linear;
+pub mod maneuver;
 pub mod model;
 pub mod params;
 pub mod quantity;

@@ -14,9 +14,12 @@ pub struct SimArgs {
     /// Vehicle config.
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
-    /// Simulated time to run (s).
-    #[arg(long, default_value_t = 10.0)]
-    pub duration: f64,
+    /// Simulated time to run (s); default the script's, else 10 s.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Scripted stick inputs (configs/maneuvers/*.toml), added to `--stick`.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
     /// Write the time history here (CSV, one row per step).
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -155,11 +158,17 @@ pub fn initial_model(
 }
 
 pub fn run(a: &SimArgs) -> Result<SimSummary> {
-    if !(a.duration.is_finite() && a.duration > 0.0) {
-        bail!(
-            "--duration must be a positive number of seconds, got {}",
-            a.duration
-        );
+    let script = a
+        .script
+        .as_ref()
+        .map(|p| sim_core::maneuver::Maneuver::load(p))
+        .transpose()?;
+    let duration = a
+        .duration
+        .or(script.as_ref().and_then(|s| s.duration))
+        .unwrap_or(10.0);
+    if !(duration.is_finite() && duration > 0.0) {
+        bail!("--duration must be a positive number of seconds, got {duration}");
     }
     let mut p = sim_core::config::load(&a.config)?;
     if let Some(n) = a.steps_per_rev {
@@ -185,7 +194,12 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         }
         None => initial_model(p, a.speed, a.untrimmed)?,
     };
-    let steps = (a.duration / m.dt()).round() as u64;
+    let steps = (duration / m.dt()).round() as u64;
+    let t0 = m.time();
+    let pilot = |t: f64| match &script {
+        Some(s) => u + s.stick(t - t0),
+        None => u,
+    };
     let mut out: Option<Box<dyn Write>> = match &a.csv {
         Some(path) => {
             let f = std::fs::File::create(path)
@@ -194,15 +208,16 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         }
         None => None,
     };
+    // Each row is the state at t with the controls applied from t on.
     if let Some(w) = out.as_mut() {
         history::write_header(w)?;
-        history::write_row(w, &m, &m.outputs(&u))?;
+        history::write_row(w, &m, &m.outputs(&pilot(m.time())))?;
     }
     for _ in 0..steps {
-        m.step(&u)
+        m.step(&pilot(m.time()))
             .with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
         if let Some(w) = out.as_mut() {
-            history::write_row(w, &m, &m.outputs(&u))?;
+            history::write_row(w, &m, &m.outputs(&pilot(m.time())))?;
         }
     }
     if let Some(w) = out.as_mut() {
