@@ -36,17 +36,7 @@ fn main() -> Result<()> {
         Command::Sim(a) => {
             let s = sim::run(&a)?;
             if let Some(t) = &s.trim {
-                eprintln!(
-                    "trimmed at {:.1} kt in {} iterations: pitch {:.2}°, roll {:.2}°, stick lat {:.3} lon {:.3} col {:.3} ped {:.3} in",
-                    t.condition.airspeed_kt,
-                    t.iterations,
-                    t.pitch.to_degrees(),
-                    t.roll.to_degrees(),
-                    t.stick.lat,
-                    t.stick.lon,
-                    t.stick.col,
-                    t.stick.ped
-                );
+                eprintln!("trimmed at {}", t.summary());
             }
             eprintln!(
                 "simulated {:.3} s in {} frames{}",

@@ -7,7 +7,6 @@
 
 use crate::controls::Stick;
 use crate::dynamics::{evaluate, BodyMode};
-use crate::model::Model;
 use crate::params::Params;
 use crate::state::*;
 use crate::trim::TrimResult;
@@ -539,10 +538,4 @@ pub fn bode(
             (wk, 20.0 * h.norm().log10(), ph)
         })
         .collect()
-}
-
-/// A model placed at trim, for nonlinear runs that the linear model is
-/// compared against.
-pub fn nonlinear_from_trim(params: &Params, t: &TrimResult) -> Model {
-    crate::trim::trimmed_model(params, t)
 }

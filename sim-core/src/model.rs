@@ -46,7 +46,6 @@ pub struct Model {
     params: Params,
     state: StateVector,
     frame: u64,
-    dt: f64,
     frozen: bool,
     mode: BodyMode,
     envelope: Envelope,
@@ -61,12 +60,10 @@ impl Model {
 
     pub fn new(params: Params) -> Model {
         let state = initial_state(&params);
-        let dt = params.dt();
         Model {
             params,
             state,
             frame: 0,
-            dt,
             frozen: false,
             mode: BodyMode::Free,
             envelope: Envelope::default(),
@@ -146,10 +143,10 @@ impl Model {
         if self.frozen {
             return Ok(());
         }
-        self.dt = self.params.dt();
-        let next = rk4(&self.params, &self.state, u, self.mode, self.dt);
+        let dt = self.params.dt();
+        let next = rk4(&self.params, &self.state, u, self.mode, dt);
         let next = StateVector {
-            time: (self.frame + 1) as f64 * self.dt,
+            time: (self.frame + 1) as f64 * dt,
             ..normalise(next)
         };
         check_envelope(&self.params, &next, &self.envelope)?;

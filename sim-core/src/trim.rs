@@ -152,7 +152,6 @@ struct Evaluator<'a> {
     cond: TrimCondition,
     opts: TrimOptions,
     rho: f64,
-    evaluations: usize,
     /// Multiplies the settling and averaging revolutions; raised when the
     /// residual is too noisy for the line search to make progress.
     patience: usize,
@@ -167,7 +166,6 @@ impl Evaluator<'_> {
         rotor: &StateVector,
         settle: usize,
     ) -> ([f64; 6], StateVector) {
-        self.evaluations += 1;
         let mut p = self.params.clone();
         p.trim = stick_of(x);
         let mut m = Model::new(p);
@@ -330,7 +328,6 @@ pub fn trim(
         cond: *cond,
         opts: *opts,
         rho,
-        evaluations: 0,
         patience: 1,
     };
     let lim = bounds(params);
@@ -535,6 +532,24 @@ pub fn trim(
         history,
         state,
     })
+}
+
+impl TrimResult {
+    /// One line for people: speed, iterations, attitude and sticks.
+    pub fn summary(&self) -> String {
+        let s = self.stick;
+        format!(
+            "{:.1} kt in {} iterations: pitch {:.2}°, roll {:.2}°, stick lat {:.3} lon {:.3} col {:.3} ped {:.3} in",
+            self.condition.airspeed_kt,
+            self.iterations,
+            self.pitch.to_degrees(),
+            self.roll.to_degrees(),
+            s.lat,
+            s.lon,
+            s.col,
+            s.ped
+        )
+    }
 }
 
 /// A model placed at a trim result: trim offsets set, state restored,

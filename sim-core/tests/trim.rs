@@ -36,16 +36,7 @@ fn trims_at_0_60_115_kt_below_1e_4_and_rechecks() {
         assert!(t.converged, "{kt} kt: {:?}", t.message);
         assert!(worst < 1e-4, "{kt} kt residual {worst:e}");
         let again = recheck(&p, &t);
-        eprintln!(
-            "{kt:5.1} kt: {} it, residual {worst:.1e}, recheck {again:.1e}; θ {:.2}° φ {:.2}°, stick lat {:.3} lon {:.3} col {:.3} ped {:.3}",
-            t.iterations,
-            t.pitch.to_degrees(),
-            t.roll.to_degrees(),
-            t.stick.lat,
-            t.stick.lon,
-            t.stick.col,
-            t.stick.ped
-        );
+        eprintln!("{}; residual {worst:.1e}, recheck {again:.1e}", t.summary());
         assert!(
             again < 3e-4,
             "{kt} kt: independent recheck residual {again:e}"
