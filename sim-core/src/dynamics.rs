@@ -10,11 +10,11 @@
 //! The blade blocks are eliminated first (Schur complement), leaving a 6×6
 //! (or 7×7) symmetric positive-definite solve.
 
+use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::atmosphere;
 use crate::controls::{Stick, Swashplate};
 use crate::fuselage::AeroLoads;
 use crate::inflow::{InflowInputs, InflowModel};
-use crate::interference::FlowState;
 use crate::params::{Drivetrain, Params};
 use crate::section::section_load;
 use crate::state::*;
@@ -440,41 +440,25 @@ pub fn evaluate(
     let wake_skew = p.inflow.wake_skew(&lam, &inflow_in);
 
     // Airframe loads (body axes, about the cg).
-    let mut f_air = Vec3::ZERO;
-    let mut m_air = Vec3::ZERO;
-    let (mut fus, mut ht, mut vt, mut tr) = (
-        AeroLoads::default(),
-        AeroLoads::default(),
-        AeroLoads::default(),
-        TailRotorLoads::default(),
-    );
-    if p.physics.airframe_aero {
-        let v_rel = v_b - wind_b;
-        let speed = v_rel.norm();
-        let (alpha, beta) = crate::fuselage::flow_angles(v_rel);
-        let flow = FlowState {
-            alpha,
-            beta,
-            airspeed: speed,
+    let af = if p.physics.airframe_aero {
+        let wake = RotorWake {
             wake_skew,
             a1s: tpp[1],
             induced_velocity: lam[0] * tip_speed,
         };
-        let local = |loc: Vec3, tab: &crate::interference::InterferenceTables| {
-            let (dv, qr) = tab.eval(&flow);
-            (v_b + w_b.cross(loc) - wind_b - dv, qr)
-        };
-        let (v, qr) = local(p.fuselage.location, &p.interference.fuselage);
-        fus = p.fuselage.loads(v, air.rho, qr);
-        let (v, qr) = local(p.htail.location, &p.interference.htail);
-        ht = p.htail.loads(v, air.rho, air.sound_speed, qr);
-        let (v, qr) = local(p.vtail.location, &p.interference.vtail);
-        vt = p.vtail.loads(v, air.rho, air.sound_speed, qr);
-        let (v, qr) = local(p.tail_rotor.location, &p.interference.tail_rotor);
-        tr = p.tail_rotor.loads(swash.tail_rotor, v, air.rho * qr);
-        f_air = fus.force + ht.force + vt.force + tr.force;
-        m_air = fus.moment + ht.moment + vt.moment + tr.moment;
-    }
+        airframe::loads(
+            p,
+            v_b,
+            w_b,
+            wind_b,
+            (air.rho, air.sound_speed),
+            swash.tail_rotor,
+            wake,
+        )
+    } else {
+        AirframeLoads::default()
+    };
+    let (f_air, m_air) = (af.force, af.moment);
 
     // Fuselage rigid body at the cg.
     let i_s = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
@@ -611,10 +595,10 @@ pub fn evaluate(
             sound_speed: air.sound_speed,
             body_accel: vdot_b,
             body_ang_accel: wdot_b,
-            fuselage: fus,
-            htail: ht,
-            vtail: vt,
-            tail_rotor: tr,
+            fuselage: af.fuselage,
+            htail: af.htail,
+            vtail: af.vtail,
+            tail_rotor: af.tail_rotor,
             hub_force: c_sb.tmul_vec(hub_f),
             hub_moment: c_sb.tmul_vec(hub_m),
             rotor_thrust: thrust,

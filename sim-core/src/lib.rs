@@ -22,6 +22,7 @@
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod airframe;
 pub mod atmosphere;
 pub mod config;
 pub mod controls;
