@@ -159,6 +159,48 @@ fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) -> bool {
     true
 }
 
+/// Core accelerations (V̇, ω̇ in shaft axes, and Ω̇ when free) after
+/// eliminating each blade's diagonal 2×2 block from the arrow-shaped mass
+/// matrix `a` with right-hand side `rc`. Only the rows that are solved for
+/// are formed, upper triangle first (the Schur complement is symmetric).
+/// A clamped hub solves for Ω̇ alone.
+fn solve_core(
+    a: &[[f64; NC]; NC],
+    rc: &[f64; NC],
+    blades: &[BladeEval],
+    nc: usize,
+    mode: BodyMode,
+) -> [f64; NC] {
+    let lo = if mode == BodyMode::Clamped { 6 } else { 0 };
+    let mut s = *a;
+    let mut rhs = *rc;
+    for bl in blades {
+        let (ib, iz) = (1.0 / bl.d_beta, 1.0 / bl.d_zeta);
+        for r in lo..nc {
+            let kb = bl.k_beta[r] * ib;
+            let kz = bl.k_zeta[r] * iz;
+            rhs[r] -= kb * bl.r_beta + kz * bl.r_zeta;
+            for c in r..nc {
+                s[r][c] -= kb * bl.k_beta[c] + kz * bl.k_zeta[c];
+            }
+        }
+    }
+    for r in lo..nc {
+        for c in r + 1..nc {
+            s[c][r] = s[r][c];
+        }
+    }
+    let mut core = [0.0; NC];
+    if mode == BodyMode::Clamped {
+        core[6] = rhs[6] / s[6][6];
+    } else if solve_spd(&mut s, &mut rhs, nc) {
+        core[..nc].copy_from_slice(&rhs[..nc]);
+    } else {
+        core = [f64::NAN; NC];
+    }
+    core
+}
+
 /// Time derivative of the state for pilot inputs `pilot` (inches, added to
 /// the trim offsets). Fills `out` when given.
 pub fn evaluate(
@@ -495,38 +537,11 @@ pub fn evaluate(
     let a_full = a;
 
     // Solve for the core accelerations.
-    let mut core = [0.0; NC];
-    if mode != BodyMode::Clamped || nc == 7 {
-        // Eliminate the blades; only the upper triangle of the rows that are
-        // solved for is formed (the Schur complement is symmetric).
-        let lo = if mode == BodyMode::Clamped { 6 } else { 0 };
-        let mut s = a;
-        let mut rhs = rc;
-        for bl in blades.iter().take(nb) {
-            let (ib, iz) = (1.0 / bl.d_beta, 1.0 / bl.d_zeta);
-            for r in lo..nc {
-                let kb = bl.k_beta[r] * ib;
-                let kz = bl.k_zeta[r] * iz;
-                rhs[r] -= kb * bl.r_beta + kz * bl.r_zeta;
-                for c in r..nc {
-                    s[r][c] -= kb * bl.k_beta[c] + kz * bl.k_zeta[c];
-                }
-            }
-        }
-        for r in lo..nc {
-            for c in r + 1..nc {
-                s[c][r] = s[r][c];
-            }
-        }
-        if mode == BodyMode::Clamped {
-            // Only Ω is free: a 1×1 solve.
-            core[6] = rhs[6] / s[6][6];
-        } else if solve_spd(&mut s, &mut rhs, nc) {
-            core[..nc].copy_from_slice(&rhs[..nc]);
-        } else {
-            core = [f64::NAN; NC];
-        }
-    }
+    let core = if mode != BodyMode::Clamped || nc == 7 {
+        solve_core(&a, &rc, &blades[..nb], nc, mode)
+    } else {
+        [0.0; NC]
+    };
 
     let mut dx = [0.0; N_STATES];
     let mut shaft_torque = engine;
