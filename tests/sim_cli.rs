@@ -71,6 +71,12 @@ fn bad_arguments_are_errors() {
     let mut a = args(tmp("y.csv"), 1.0);
     a.speed = Some(400.0);
     assert!(run(&a).unwrap_err().to_string().contains("--speed"));
+    let mut a = args(tmp("w.csv"), 1.0);
+    a.stick = Some(vec![1.0, 2.0]);
+    assert!(run(&a).unwrap_err().to_string().contains("four values"));
+    let mut a = args(tmp("v.csv"), 1.0);
+    a.stick = Some(vec![f64::NAN, 0.0, 0.0, 0.0]);
+    assert!(format!("{:#}", run(&a).unwrap_err()).contains("not a finite number"));
     let mut a = args(tmp("z.csv"), 1.0);
     a.state = Some(tmp("missing.json"));
     assert!(run(&a).unwrap_err().to_string().contains("cannot read"));

@@ -39,7 +39,7 @@ pub struct SimArgs {
     #[arg(long)]
     pub save_state: Option<PathBuf>,
     /// Pilot stick held for the whole run, inches added to trim: lat,lon,col,ped.
-    #[arg(long, value_delimiter = ',', num_args = 4)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub stick: Option<Vec<f64>>,
 }
 
@@ -177,13 +177,12 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         }
         p.steps_per_rev = n;
     }
-    let u = match &a.stick {
-        Some(v) => Stick {
-            lat: v[0],
-            lon: v[1],
-            col: v[2],
-            ped: v[3],
-        },
+    let u = match a.stick.as_deref() {
+        Some(&[lat, lon, col, ped]) => Stick { lat, lon, col, ped },
+        Some(v) => bail!(
+            "--stick takes four values, lat,lon,col,ped in inches; got {}",
+            v.len()
+        ),
         None => Stick::default(),
     };
     let (mut m, trim) = match &a.state {
