@@ -5,12 +5,21 @@ use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// One named line.
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Line,
+    /// Dashed lines mark limits and references.
+    Dashed,
+    /// Markers only (eigenvalues).
+    Markers,
+}
+
+/// One named series.
 pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
-    /// Dashed lines mark limits and references.
-    pub dashed: bool,
+    pub style: Style,
 }
 
 impl Series {
@@ -18,14 +27,21 @@ impl Series {
         Series {
             name: name.into(),
             points,
-            dashed: false,
+            style: Style::Line,
         }
     }
     pub fn limit(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
         Series {
             name: name.into(),
             points,
-            dashed: true,
+            style: Style::Dashed,
+        }
+    }
+    pub fn markers(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            style: Style::Markers,
         }
     }
 }
@@ -101,21 +117,48 @@ pub fn panels(path: &Path, title: &str, x_label: &str, panels: &[Panel]) -> Resu
                 .copied()
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
-            let anno = if s.dashed {
-                chart
+            let anno = match s.style {
+                Style::Dashed => chart
                     .draw_series(DashedLineSeries::new(pts, 6, 4, color.stroke_width(2)))
-                    .map_err(|e| err(e.to_string()))?
-            } else {
-                chart
+                    .map_err(|e| err(e.to_string()))?,
+                Style::Line => chart
                     .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                    .map_err(|e| err(e.to_string()))?
+                    .map_err(|e| err(e.to_string()))?,
+                Style::Markers => chart
+                    .draw_series(
+                        pts.into_iter()
+                            .map(|p| Circle::new(p, 5, color.stroke_width(2))),
+                    )
+                    .map_err(|e| err(e.to_string()))?,
             };
             anno.label(s.name.as_str()).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
         }
+        // Put the legend in the corner with the fewest points under it.
+        let corner = |fx: f64, fy: f64| {
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .filter(|p| {
+                    let (u, v) = ((p.0 - x0) / (x1 - x0), (p.1 - y0) / (y1 - y0));
+                    (u - fx).abs() < 0.35 && (v - fy).abs() < 0.3
+                })
+                .count()
+        };
+        let position = [
+            (corner(1.0, 1.0), SeriesLabelPosition::UpperRight),
+            (corner(0.0, 1.0), SeriesLabelPosition::UpperLeft),
+            (corner(1.0, 0.0), SeriesLabelPosition::LowerRight),
+            (corner(0.0, 0.0), SeriesLabelPosition::LowerLeft),
+        ]
+        .into_iter()
+        .min_by_key(|c| c.0)
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.1);
         chart
             .configure_series_labels()
+            .position(position)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))

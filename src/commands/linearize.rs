@@ -28,6 +28,9 @@ pub struct LinearizeArgs {
     pub azimuths: usize,
     #[arg(long, default_value = "lin.json")]
     pub out: PathBuf,
+    /// Also plot the reduced model's eigenvalues by mode (SVG; thesis Figure 15).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -139,7 +142,40 @@ pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
         },
         full_eigenvalues: eigs(&lm.a),
     };
+    if let Some(path) = &a.plot {
+        plot(path, &out)?;
+    }
     std::fs::write(&a.out, serde_json::to_string_pretty(&out)? + "\n")
         .with_context(|| format!("cannot write {}", a.out.display()))?;
     Ok(out)
+}
+
+/// Eigenvalues of the reduced model in the complex plane, one marker series
+/// per named mode (the thesis's Figure 15).
+fn plot(path: &std::path::Path, out: &LinearOut) -> Result<()> {
+    use crate::plot::{panels, Panel, Series};
+    let mut names: Vec<&str> = out.modes.iter().map(|m| m.name.as_str()).collect();
+    names.dedup();
+    let mut series: Vec<Series> = vec![];
+    for name in names {
+        let pts: Vec<(f64, f64)> = out
+            .modes
+            .iter()
+            .filter(|m| m.name == name)
+            .flat_map(|m| [(m.real, m.imag), (m.real, -m.imag)])
+            .collect();
+        series.push(Series::markers(name, pts));
+    }
+    panels(
+        path,
+        &format!(
+            "Eigenvalues, {}-DOF model at {} kt",
+            out.reduced_dof, out.airspeed_kt
+        ),
+        "real part (1/s)",
+        &[Panel {
+            y_label: "imaginary part (rad/s)".into(),
+            series,
+        }],
+    )
 }
