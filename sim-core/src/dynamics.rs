@@ -261,6 +261,9 @@ pub fn evaluate(
     };
 
     let want_tpp = out.is_some() || p.interference.needs_flapping();
+    // The Ω row and column are needed when Ω is free, or for the shaft
+    // torque the outputs report; a governed step without outputs skips them.
+    let omega_row = out.is_some() || matches!(p.drivetrain, Drivetrain::FreeWheel { .. });
     // Blade azimuths by rotating (cos ψ, sin ψ) by 2π/N: one sin_cos a call.
     let (s_step, c_step) = (std::f64::consts::TAU / nb as f64).sin_cos();
     let (sp_phase, cp_phase) = rot.swash_phase.sin_cos();
@@ -362,7 +365,11 @@ pub fn evaluate(
         // Right-hand sides.
         let rv = e0;
         let rw = h.cross(e0) + e_hat.cross(e1) + e_hat * torque_e;
-        let ro = zr.dot(e0) + ze.dot(e1) + e_hat.z * torque_e;
+        let ro = if omega_row {
+            zr.dot(e0) + ze.dot(e1) + e_hat.z * torque_e
+        } else {
+            0.0
+        };
         for k in 0..3 {
             rc[k] += rv.to_array()[k];
             rc[3 + k] += rw.to_array()[k];
@@ -403,17 +410,20 @@ pub fn evaluate(
             a[5][r] -= row.z;
         }
         put3(&mut a, 3, 3, &jm);
-        let m_vo = zr * m.mass + ze * m.s1;
-        let m_wo =
-            h.cross(zr) * m.mass + (h.cross(ze) + e_hat.cross(zr)) * m.s1 + e_hat.cross(ze) * m.s2;
-        let m_oo = m.mass * zr.dot(zr) + 2.0 * m.s1 * zr.dot(ze) + m.s2 * ze.dot(ze);
-        for k in 0..3 {
-            a[k][6] += m_vo.to_array()[k];
-            a[6][k] += m_vo.to_array()[k];
-            a[3 + k][6] += m_wo.to_array()[k];
-            a[6][3 + k] += m_wo.to_array()[k];
+        if omega_row {
+            let m_vo = zr * m.mass + ze * m.s1;
+            let m_wo = h.cross(zr) * m.mass
+                + (h.cross(ze) + e_hat.cross(zr)) * m.s1
+                + e_hat.cross(ze) * m.s2;
+            let m_oo = m.mass * zr.dot(zr) + 2.0 * m.s1 * zr.dot(ze) + m.s2 * ze.dot(ze);
+            for k in 0..3 {
+                a[k][6] += m_vo.to_array()[k];
+                a[6][k] += m_vo.to_array()[k];
+                a[3 + k][6] += m_wo.to_array()[k];
+                a[6][3 + k] += m_wo.to_array()[k];
+            }
+            a[6][6] += m_oo;
         }
-        a[6][6] += m_oo;
 
         // Core–blade coupling columns.
         let kb_v = n_hat * m.s1;
@@ -433,7 +443,11 @@ pub fn evaluate(
             kbw[0],
             kbw[1],
             kbw[2],
-            m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat),
+            if omega_row {
+                m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat)
+            } else {
+                0.0
+            },
         ];
         bl.k_zeta = [
             kzv[0],
@@ -442,7 +456,11 @@ pub fn evaluate(
             kzw[0],
             kzw[1],
             kzw[2],
-            m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z),
+            if omega_row {
+                m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z)
+            } else {
+                0.0
+            },
         ];
         bl.d_beta = m.s2;
         bl.d_zeta = m.s2 * cb * cb;
