@@ -425,43 +425,21 @@ pub fn evaluate(
             a[6][6] += m_oo;
         }
 
-        // Core–blade coupling columns.
-        let kb_v = n_hat * m.s1;
-        let kb_w = h.cross(n_hat) * m.s1 + e_hat.cross(n_hat) * m.s2;
-        let kz_v = e_z * m.s1;
-        let kz_w = h.cross(e_z) * m.s1 + e_hat.cross(e_z) * m.s2;
-        let (kbv, kbw, kzv, kzw) = (
-            kb_v.to_array(),
-            kb_w.to_array(),
-            kz_v.to_array(),
-            kz_w.to_array(),
-        );
-        bl.k_beta = [
-            kbv[0],
-            kbv[1],
-            kbv[2],
-            kbw[0],
-            kbw[1],
-            kbw[2],
-            if omega_row {
-                m.s1 * zr.dot(n_hat) + m.s2 * ze.dot(n_hat)
+        // Core–blade coupling columns: the partial velocity of a blade DOF is
+        // s·d (d = n̂ for flap, ∂ζê for lag), so its column against
+        // (V, ω, Ω) is (S1 d, S1 h×d + S2 ê×d, S1 (ẑ×ρ_h)·d + S2 (ẑ×ê)·d).
+        let coupling = |d: Vec3| {
+            let v = d * m.s1;
+            let w = h.cross(d) * m.s1 + e_hat.cross(d) * m.s2;
+            let o = if omega_row {
+                m.s1 * zr.dot(d) + m.s2 * ze.dot(d)
             } else {
                 0.0
-            },
-        ];
-        bl.k_zeta = [
-            kzv[0],
-            kzv[1],
-            kzv[2],
-            kzw[0],
-            kzw[1],
-            kzw[2],
-            if omega_row {
-                m.s1 * zr.dot(e_z) + m.s2 * ze.dot(e_z)
-            } else {
-                0.0
-            },
-        ];
+            };
+            [v.x, v.y, v.z, w.x, w.y, w.z, o]
+        };
+        bl.k_beta = coupling(n_hat);
+        bl.k_zeta = coupling(e_z);
         bl.d_beta = m.s2;
         bl.d_zeta = m.s2 * cb * cb;
         (bl.e0, bl.e1, bl.torque_e, bl.h, bl.rho_h) = (e0, e1, torque_e, h, rho_h);

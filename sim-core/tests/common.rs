@@ -58,3 +58,17 @@ pub fn zero_body(m: &mut Model) {
     }
     m.set_state(s);
 }
+
+/// PSH trimmed in level flight at `kt` and 90 ft, from a cold start.
+pub fn trim_level(p: &Params, kt: f64) -> sim_core::trim::TrimResult {
+    use sim_core::trim::{trim, TrimCondition, TrimOptions};
+    let t = trim(
+        p,
+        &TrimCondition::level(kt, 90.0),
+        None,
+        &TrimOptions::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert!(t.converged, "{kt} kt: {:?}", t.message);
+    t
+}

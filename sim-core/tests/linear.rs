@@ -52,13 +52,7 @@ fn quasi_static_reduction_gives_the_known_slow_system() {
 #[test]
 fn mbc_mapping_round_trips_and_matches_the_state_derivative() {
     let p = psh();
-    let t = trim(
-        &p,
-        &TrimCondition::level(115.0, 90.0),
-        None,
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let t = trim_level(&p, 115.0);
     let m = trimmed_model(&p, &t);
     let s0 = *m.state();
     let x0 = to_linear(&s0);
@@ -92,13 +86,7 @@ fn mbc_mapping_round_trips_and_matches_the_state_derivative() {
 fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
     // Thesis Figure 15 and Prouty: one unstable complex pair, the phugoid.
     let p = psh();
-    let t = trim(
-        &p,
-        &TrimCondition::level(115.0, 90.0),
-        None,
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let t = trim_level(&p, 115.0);
     let lm = linearize(&p, &t, 24).unwrap();
     let (a, _, names) = lm.reduced(6).unwrap();
     assert_eq!(
