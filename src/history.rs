@@ -1,10 +1,12 @@
 //! Time-history rows: the one CSV format every command writes.
 //!
-//! Numbers are printed with Rust's shortest round-trip formatting, so a CSV
-//! holds the exact bits of the state and two runs can be compared byte for
-//! byte.
+//! A row is a [`SimState`]: the state at the start of a frame with the
+//! controls applied over the step that led to it (row 0: the trim).
+//! In-process runs and subscribers to the served model build rows from
+//! the same struct, so their files agree byte for byte. Numbers are printed
+//! with Rust's shortest round-trip formatting: a CSV holds the exact bits.
 
-use sim_core::{Model, Outputs};
+use rotorlab_wire::SimState;
 use std::io::Write;
 
 /// Column names, with units.
@@ -54,52 +56,54 @@ pub fn write_header(w: &mut impl Write) -> std::io::Result<()> {
     writeln!(w, "{}", COLUMNS.join(","))
 }
 
-/// One row for the model's current state, with `o` its outputs.
-pub fn write_row(w: &mut impl Write, m: &Model, o: &Outputs) -> std::io::Result<()> {
-    let s = m.state();
-    let pos = s.position_ned();
-    let v = s.velocity_body();
-    let r = s.rates_body();
-    let (phi, theta, psi) = s.euler();
+/// One row.
+pub fn write_row(w: &mut impl Write, s: &SimState) -> std::io::Result<()> {
     let d = f64::to_degrees;
+    let [n, e, down] = s.position_ned_ft;
+    let [u, v, wv] = s.velocity_body_fps;
+    let [p, q, r] = s.rates_body_rps;
+    let [phi, theta, psi] = s.euler_rad;
+    let [lat, lon, col, ped] = s.stick_in;
+    let [th0, a1s, b1s, thtr] = s.swashplate_rad;
+    let [a0, a1, b1] = s.tpp_rad;
     let mut vals = vec![
-        s.time,
-        m.frame() as f64,
-        pos.x,
-        pos.y,
-        -pos.z,
-        v.x,
-        v.y,
-        v.z,
-        d(r.x),
-        d(r.y),
-        d(r.z),
+        s.time_s,
+        s.frame as f64,
+        n,
+        e,
+        -down,
+        u,
+        v,
+        wv,
+        d(p),
+        d(q),
+        d(r),
         d(phi),
         d(theta),
         d(psi),
-        o.stick.lat,
-        o.stick.lon,
-        o.stick.col,
-        o.stick.ped,
-        d(o.swashplate.collective),
-        d(o.swashplate.a1s),
-        d(o.swashplate.b1s),
-        d(o.swashplate.tail_rotor),
-        d(o.tpp[0]),
-        d(o.tpp[1]),
-        d(o.tpp[2]),
-        o.lambda_total,
-        o.rotor_thrust,
-        o.shaft_torque,
-        o.shaft_power / 550.0,
-        o.tail_rotor.thrust,
+        lat,
+        lon,
+        col,
+        ped,
+        d(th0),
+        d(a1s),
+        d(b1s),
+        d(thtr),
+        d(a0),
+        d(a1),
+        d(b1),
+        s.inflow_ratio,
+        s.rotor_thrust_lb,
+        s.shaft_torque_ftlb,
+        s.shaft_power_ftlbps / 550.0,
+        s.tail_rotor_thrust_lb,
     ];
-    let nb = m.params().rotor.blades.min(4);
+    let nb = (s.blades as usize).min(4);
     for i in 0..4 {
-        vals.push(if i < nb { d(s.flap(i)) } else { 0.0 });
+        vals.push(if i < nb { d(s.flap_rad[i]) } else { 0.0 });
     }
     for i in 0..4 {
-        vals.push(if i < nb { d(s.lag(i)) } else { 0.0 });
+        vals.push(if i < nb { d(s.lag_rad[i]) } else { 0.0 });
     }
     let line: Vec<String> = vals.iter().map(|x| format!("{x}")).collect();
     writeln!(w, "{}", line.join(","))

@@ -4,5 +4,8 @@
 //! function here that takes its options and returns `anyhow::Result`.
 
 pub mod commands;
+pub mod fly;
 pub mod history;
 pub mod plot;
+pub mod serve;
+pub mod stats;

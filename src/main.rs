@@ -29,6 +29,12 @@ enum Command {
     Response(response::ResponseArgs),
     /// Frequency response: linear Bode and a nonlinear sweep (CSV and SVG).
     Freq(freq::FreqArgs),
+    /// Fly: start the model and the pilot station, record the flight.
+    Fly(rotorlab::fly::FlyArgs),
+    /// The model process: trim, then fly in real time over shared memory.
+    Serve(rotorlab::serve::ServeArgs),
+    /// The pilot station (the same program as the `pilot-station` binary).
+    Pilot(pilot_io::StationArgs),
 }
 
 fn main() -> Result<()> {
@@ -124,6 +130,53 @@ fn main() -> Result<()> {
                 good,
                 a.out.display()
             );
+        }
+        Command::Fly(a) => {
+            let s = rotorlab::fly::run(&a, &mut |m| eprintln!("{m}"))?;
+            eprintln!(
+                "flew {} frames ({} recorded) in {:.1} s wall ({:.1}x real time): {} overruns, {} pilot-loss events, {} inputs rejected, {} clamped, {} late",
+                s.frames,
+                s.frames_recorded,
+                s.wall_s,
+                s.realtime_factor,
+                s.overruns,
+                s.pilot_loss_events,
+                s.rejected_inputs,
+                s.clamped_inputs,
+                s.late_inputs
+            );
+            eprintln!(
+                "frame time p50 {:.0} us / p99 {:.0} us; state hop p50 {:.0} us / p99 {:.0} us; stick to state p99 {:.0} us",
+                s.frame_time.p50_us, s.frame_time.p99_us, s.state_hop.p50_us, s.state_hop.p99_us, s.stick_to_state.p99_us
+            );
+            if let Some(c) = &a.csv {
+                eprintln!("state history: {}", c.display());
+            }
+            eprintln!(
+                "pilot input log: {} (replay: --pilot replay {})",
+                s.input_log.display(),
+                s.input_log.display()
+            );
+        }
+        Command::Serve(a) => {
+            let s = rotorlab::serve::run(&a)?;
+            let h = &s.health;
+            eprintln!(
+                "serve: {} frames stepped in {:.1} s ({:.1}x real time); frame time p50 {:.0} us, p99 {:.0} us; {} overruns, {} pilot-loss events, {} inputs rejected, {} clamped",
+                h.frames_stepped,
+                h.wall_s,
+                h.realtime_factor,
+                h.frame_time_p50_us,
+                h.frame_time_p99_us,
+                h.overruns,
+                h.pilot_loss_events,
+                h.rejected_inputs,
+                h.clamped_inputs
+            );
+        }
+        Command::Pilot(a) => {
+            let s = pilot_io::run(&a)?;
+            eprintln!("{}", s.describe());
         }
         Command::Bench(a) => {
             let r = bench::run(&a)?;

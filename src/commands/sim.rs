@@ -3,6 +3,7 @@
 
 use crate::history;
 use anyhow::{bail, Context, Result};
+use rotorlab_wire::capture::capture;
 use sim_core::state::N_STATES;
 use sim_core::{Model, StateVector, Stick};
 use std::io::{BufWriter, Write};
@@ -207,16 +208,18 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         }
         None => None,
     };
-    // Each row is the state at t with the controls applied from t on.
+    // Each row is the state at a frame with the controls applied over the
+    // step that led to it, as the served model publishes it.
+    let row = |m: &Model| capture(m, &m.outputs(&m.last_input()));
     if let Some(w) = out.as_mut() {
         history::write_header(w)?;
-        history::write_row(w, &m, &m.outputs(&pilot(m.time())))?;
+        history::write_row(w, &row(&m))?;
     }
     for _ in 0..steps {
         m.step(&pilot(m.time()))
             .with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
         if let Some(w) = out.as_mut() {
-            history::write_row(w, &m, &m.outputs(&pilot(m.time())))?;
+            history::write_row(w, &row(&m))?;
         }
     }
     if let Some(w) = out.as_mut() {

@@ -224,6 +224,12 @@ pub struct Health {
     pub clamped_inputs: u64,
     pub late_inputs: u64,
     pub unknown_commands: u64,
+    /// Pilot sample to model wake-up (µs), measured while the model waits
+    /// in lock-step; 0 otherwise.
+    pub input_hop_p50_us: f64,
+    pub input_hop_p99_us: f64,
+    /// Frames stepped since the start.
+    pub frames_stepped: u64,
     /// Sim time over wall time.
     pub realtime_factor: f64,
 }

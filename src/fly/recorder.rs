@@ -1,0 +1,82 @@
+//! The launcher's recorder: a state subscriber outside the model process.
+//! It writes the CSV history (the `rotorlab sim --csv` format), measures
+//! the shared-memory hop and the stick-to-state delay, and notices gaps.
+
+use crate::history;
+use crate::stats::Histogram;
+use anyhow::{Context, Result};
+use rotorlab_wire::clock::monotonic_ns;
+use rotorlab_wire::types::flags;
+use rotorlab_wire::SimState;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+#[derive(Default)]
+pub struct Recorder {
+    csv: Option<BufWriter<File>>,
+    last_frame: Option<u64>,
+    pub rows: u64,
+    /// Frames the recorder never received (subscriber buffer overflowed).
+    pub missed_frames: u64,
+    pub hop: Histogram,
+    pub stick_to_state: Histogram,
+    pub last: Option<SimState>,
+    pub ended: bool,
+    last_seq: Option<u64>,
+}
+
+impl Recorder {
+    pub fn new(csv: Option<&Path>) -> Result<Recorder> {
+        let csv = match csv {
+            Some(p) => {
+                let f =
+                    File::create(p).with_context(|| format!("cannot create {}", p.display()))?;
+                let mut w = BufWriter::new(f);
+                history::write_header(&mut w)?;
+                Some(w)
+            }
+            None => None,
+        };
+        Ok(Recorder {
+            csv,
+            ..Recorder::default()
+        })
+    }
+
+    /// Take one received state. Repeated frames (a frozen model publishes
+    /// the same frame each tick) are written once.
+    pub fn take(&mut self, s: &SimState) -> Result<()> {
+        let now = monotonic_ns();
+        self.hop.record_ns(now.saturating_sub(s.publish_ns));
+        // Each input once: the first state that carries it.
+        if s.input_sample_ns > 0 && self.last_seq != Some(s.input_seq) {
+            self.last_seq = Some(s.input_seq);
+            self.stick_to_state
+                .record_ns(now.saturating_sub(s.input_sample_ns));
+        }
+        if s.has(flags::END) {
+            self.ended = true;
+        }
+        let fresh = self.last_frame.is_none_or(|f| s.frame > f);
+        if fresh {
+            if let Some(f) = self.last_frame {
+                self.missed_frames += s.frame - f - 1;
+            }
+            self.last_frame = Some(s.frame);
+            if let Some(w) = self.csv.as_mut() {
+                history::write_row(w, s)?;
+            }
+            self.rows += 1;
+        }
+        self.last = Some(*s);
+        Ok(())
+    }
+
+    pub fn finish(&mut self) -> Result<()> {
+        if let Some(w) = self.csv.as_mut() {
+            w.flush()?;
+        }
+        Ok(())
+    }
+}
