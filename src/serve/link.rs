@@ -4,7 +4,9 @@
 //! arrived for `timeout` (default 100 ms), the link is *lost*: the model
 //! flags it in every state, counts one loss event, holds the last valid
 //! input and keeps flying (in lock-step it stops waiting and paces itself
-//! in real time). The first valid input after that restores the link; in
+//! in real time). Loss is only seen at frame boundaries, so it is declared
+//! on the last frame that starts before the timeout runs out: the flag is
+//! published no later than `timeout` after the last input. The first valid input after that restores the link; in
 //! lock-step the model waits for the pilot again from the next frame.
 
 use sim_core::Stick;
@@ -12,6 +14,8 @@ use sim_core::Stick;
 #[derive(Debug, Clone)]
 pub struct PilotLink {
     timeout_ns: u64,
+    /// Silence that declares loss: the timeout less one frame.
+    limit_ns: u64,
     /// When the last valid input arrived (or the link started).
     last_ns: u64,
     held: Stick,
@@ -25,9 +29,10 @@ pub struct PilotLink {
 }
 
 impl PilotLink {
-    pub fn new(timeout_ns: u64, now_ns: u64) -> PilotLink {
+    pub fn new(timeout_ns: u64, frame_ns: u64, now_ns: u64) -> PilotLink {
         PilotLink {
             timeout_ns,
+            limit_ns: timeout_ns.saturating_sub(frame_ns),
             last_ns: now_ns,
             held: Stick::default(),
             held_frame: None,
@@ -44,7 +49,7 @@ impl PilotLink {
         *self = PilotLink {
             loss_events: self.loss_events,
             late_inputs: self.late_inputs,
-            ..PilotLink::new(self.timeout_ns, now_ns)
+            ..PilotLink::new(self.timeout_ns, self.timeout_ns - self.limit_ns, now_ns)
         };
     }
 
@@ -58,15 +63,22 @@ impl PilotLink {
         self.sample_ns = sample_ns;
     }
 
-    /// Any sample arrived, valid or not: the station is alive but its
-    /// values are not used (rejected samples keep the held input).
+    /// A rejected sample stamped for `frame` arrived: the station is alive
+    /// and has answered the frame, but the held input stays.
+    pub fn rejected(&mut self, frame: u64, now_ns: u64) {
+        self.held_frame = Some(frame);
+        self.last_ns = now_ns;
+        self.lost = false;
+    }
+
+    /// A stale sample (from before a reset) arrived: the station is alive.
     pub fn heard(&mut self, now_ns: u64) {
         self.last_ns = now_ns;
     }
 
     /// Declare loss if the pilot has been silent too long; true on loss.
     pub fn check(&mut self, now_ns: u64) -> bool {
-        if !self.lost && now_ns.saturating_sub(self.last_ns) > self.timeout_ns {
+        if !self.lost && now_ns.saturating_sub(self.last_ns) > self.limit_ns {
             self.lost = true;
             self.loss_events += 1;
         }
@@ -75,7 +87,7 @@ impl PilotLink {
 
     /// Nanoseconds left before loss is declared.
     pub fn remaining_ns(&self, now_ns: u64) -> u64 {
-        (self.last_ns + self.timeout_ns).saturating_sub(now_ns)
+        (self.last_ns + self.limit_ns).saturating_sub(now_ns)
     }
 
     pub fn has_input_for(&self, frame: u64) -> bool {
@@ -102,14 +114,16 @@ mod tests {
 
     #[test]
     fn silence_beyond_the_timeout_is_one_loss_event_and_holds_the_input() {
-        let mut l = PilotLink::new(100 * MS, 0);
+        // 10 ms frames: loss is declared once 90 ms have passed, so that
+        // the next published frame (at most 100 ms) carries the flag.
+        let mut l = PilotLink::new(100 * MS, 10 * MS, 0);
         let s = Stick {
             lat: 1.0,
             ..Stick::default()
         };
         l.receive(0, s, 0, 0, 10 * MS);
         assert!(!l.check(100 * MS));
-        assert!(l.check(111 * MS));
+        assert!(l.check(101 * MS));
         assert!(l.check(500 * MS));
         assert_eq!(l.loss_events, 1);
         assert_eq!(l.input_for(40), s, "held while lost");
@@ -121,7 +135,7 @@ mod tests {
 
     #[test]
     fn an_input_for_an_earlier_frame_is_counted_late() {
-        let mut l = PilotLink::new(100 * MS, 0);
+        let mut l = PilotLink::new(100 * MS, 10 * MS, 0);
         l.receive(5, Stick::default(), 0, 0, 0);
         assert!(l.has_input_for(5));
         l.input_for(5);

@@ -149,7 +149,7 @@ impl Runtime {
         match self.guard.check(i.stick_in, self.model.trim()) {
             Verdict::Rejected => {
                 self.last_input_flags = flags::INPUT_REJECTED;
-                self.link.heard(now);
+                self.link.rejected(i.frame, now);
             }
             Verdict::Clamped(s) => {
                 self.last_input_flags = flags::INPUT_CLAMPED;
@@ -344,7 +344,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         diverged: false,
         lockstep: a.lockstep,
         last_input_flags: 0,
-        link: PilotLink::new(timeout_ns, t_start),
+        link: PilotLink::new(timeout_ns, dt_ns, t_start),
         snapshots: BTreeMap::new(),
         unknown_commands: 0,
         overruns: 0,

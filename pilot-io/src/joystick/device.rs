@@ -122,8 +122,8 @@ impl StickSource for JoystickSource {
                     defl[k] = m.inches(raw);
                     centred[k] = m.centred(raw);
                 }
-                for k in 0..5 {
-                    held[k] = g.is_pressed(self.buttons[k]);
+                for (h, b) in held.iter_mut().zip(self.buttons) {
+                    *h = g.is_pressed(b);
                 }
             }
         }

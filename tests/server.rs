@@ -1,0 +1,395 @@
+//! The real-time server with real processes: `rotorlab fly`, `serve` and
+//! `pilot` talking through iceoryx2 shared memory. Each test uses its own
+//! service prefix and checks that nothing is left behind.
+
+use rotorlab_wire::bus::any_service_exists;
+use rotorlab_wire::types::flags;
+use rotorlab_wire::{Bus, ServiceNames, SimState};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_rotorlab");
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp(test: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rotorlab-server-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn prefix(test: &str) -> String {
+    format!("t{}-{test}", std::process::id())
+}
+
+fn rotorlab(args: &[&str]) -> Output {
+    let out = Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "rotorlab {args:?} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// `rotorlab fly` with a fresh prefix, a CSV and a summary.
+fn fly(test: &str, tag: &str, extra: &[&str]) -> (Vec<u8>, serde_json::Value, PathBuf) {
+    let csv = tmp(test, &format!("{tag}.csv"));
+    let json = tmp(test, &format!("{tag}.json"));
+    let log = tmp(test, &format!("{tag}-inputs.csv"));
+    let p = prefix(&format!("{test}-{tag}"));
+    let mut args = vec![
+        "fly",
+        "--prefix",
+        &p,
+        "--csv",
+        csv.to_str().unwrap(),
+        "--summary-json",
+        json.to_str().unwrap(),
+        "--input-log",
+        log.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    rotorlab(&args);
+    assert_no_leftovers(&p);
+    let summary = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    (std::fs::read(&csv).unwrap(), summary, log)
+}
+
+fn assert_no_leftovers(prefix: &str) {
+    let names = ServiceNames::new(prefix).unwrap();
+    assert!(
+        !any_service_exists(&names).unwrap(),
+        "services of {prefix} were left behind"
+    );
+}
+
+fn sim(test: &str, script: &str, duration: &str) -> Vec<u8> {
+    let csv = tmp(test, "sim.csv");
+    rotorlab(&[
+        "sim",
+        "--script",
+        script,
+        "--duration",
+        duration,
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    std::fs::read(&csv).unwrap()
+}
+
+fn rows(csv: &[u8]) -> usize {
+    csv.iter().filter(|&&b| b == b'\n').count() - 1
+}
+
+#[test]
+fn issue4_lockstep_flight_is_byte_identical_to_in_process_sim() {
+    let t = "lockstep";
+    let script = "configs/maneuvers/long-impulse.toml";
+    let args = ["--pilot", "script", script, "--duration", "3", "--lockstep"];
+    // Two flights at once, on their own prefixes: also proves isolation.
+    let other = std::thread::spawn(move || fly(t, "b", &args).0);
+    let (a, summary, _) = fly(t, "a", &args);
+    let b = other.join().unwrap();
+    let s = sim(t, script, "3");
+    assert_eq!(rows(&a), 249, "3 s at 24 steps/rev plus frame 0");
+    assert!(
+        a == s,
+        "lock-step flight differs from `rotorlab sim --script`"
+    );
+    assert!(a == b, "two lock-step flights differ");
+    assert_eq!(summary["frames"], 248);
+    assert_eq!(summary["pilot_loss_events"], 0);
+}
+
+#[test]
+fn issue4_replaying_an_input_log_reproduces_the_flight() {
+    let t = "replay";
+    let (a, _, log) = fly(
+        t,
+        "orig",
+        &[
+            "--pilot",
+            "script",
+            "configs/maneuvers/lat-impulse.toml",
+            "--duration",
+            "4",
+            "--afap",
+        ],
+    );
+    let log_s = log.to_str().unwrap().to_string();
+    let (b, summary, log2) = fly(t, "replay", &["--pilot", "replay", &log_s, "--afap"]);
+    assert_eq!(summary["frames"], 331, "duration comes from the log");
+    assert!(a == b, "replayed flight differs from the original");
+    assert_eq!(std::fs::read(&log).unwrap(), std::fs::read(&log2).unwrap());
+}
+
+#[test]
+fn issue4_real_time_and_as_fast_as_possible_agree() {
+    let t = "speed";
+    let args = [
+        "--pilot",
+        "script",
+        "configs/maneuvers/pedal-doublet.toml",
+        "--duration",
+        "3",
+    ];
+    let (rt, s_rt, _) = fly(t, "rt", &args);
+    let mut fast = args.to_vec();
+    fast.push("--afap");
+    let (af, s_af, _) = fly(t, "afap", &fast);
+    assert_eq!(s_rt["lockstep"], false);
+    assert_eq!(
+        s_rt["late_inputs"], 0,
+        "an input missed its frame in real time"
+    );
+    let rt_factor = s_rt["realtime_factor"].as_f64().unwrap();
+    let af_factor = s_af["realtime_factor"].as_f64().unwrap();
+    assert!(
+        (0.9..1.1).contains(&rt_factor),
+        "real time ran at {rt_factor}x"
+    );
+    assert!(
+        af_factor > 3.0,
+        "as fast as possible ran at only {af_factor}x"
+    );
+    assert!(
+        rt == af,
+        "real-time and as-fast-as-possible histories differ"
+    );
+}
+
+/// A subscriber in the test process.
+struct Watch {
+    _bus: Bus,
+    rx: rotorlab_wire::bus::Receiver<SimState>,
+}
+
+impl Watch {
+    fn new(prefix: &str) -> Watch {
+        let bus = Bus::open(prefix, "test-watch").unwrap();
+        let rx = bus.state_receiver(2048).unwrap();
+        Watch { _bus: bus, rx }
+    }
+    /// The next state, waiting up to `limit`.
+    fn next(&self, limit: Duration) -> Option<SimState> {
+        let t0 = Instant::now();
+        while t0.elapsed() < limit {
+            if let Some(s) = self.rx.try_recv().unwrap() {
+                return Some(s);
+            }
+            self.rx.wait(Duration::from_millis(5)).unwrap();
+        }
+        None
+    }
+    fn until(&self, limit: Duration, f: impl Fn(&SimState) -> bool) -> Option<(SimState, Instant)> {
+        let t0 = Instant::now();
+        while t0.elapsed() < limit {
+            if let Some(s) = self.next(Duration::from_millis(50)) {
+                if f(&s) {
+                    return Some((s, Instant::now()));
+                }
+            }
+        }
+        None
+    }
+}
+
+#[test]
+fn issue4_pilot_crash_is_flagged_within_100_ms_and_a_new_station_resumes() {
+    let p = prefix("pilot-crash");
+    let watch = Watch::new(&p);
+    let mut model = spawn(&[
+        "serve",
+        "--prefix",
+        &p,
+        "--duration",
+        "8",
+        "--wait-subscribers",
+        "2",
+    ]);
+    let mut station = spawn(&["pilot", "--prefix", &p, "--hold=0.25,0,0,0"]);
+    let (s, _) = watch
+        .until(Duration::from_secs(10), |s| s.pilot_in[0] == 0.25)
+        .expect("the station never took control");
+    assert!(!s.has(flags::PILOT_LOST));
+    std::thread::sleep(Duration::from_millis(300));
+    station.kill().unwrap(); // SIGKILL
+    let killed = Instant::now();
+    station.wait().unwrap();
+    let (lost, seen) = watch
+        .until(Duration::from_secs(2), |s| s.has(flags::PILOT_LOST))
+        .expect("pilot loss never flagged");
+    let after = seen.duration_since(killed);
+    eprintln!(
+        "pilot loss flagged {:.1} ms after kill -9",
+        after.as_secs_f64() * 1e3
+    );
+    // Timeout 100 ms from the last input, which came at most one frame
+    // (12 ms) before the kill; the flag is published on the next frame.
+    assert!(
+        after < Duration::from_millis(100),
+        "flagged after {after:?}"
+    );
+    assert_eq!(lost.pilot_loss_events, 1);
+    assert_eq!(lost.pilot_in[0], 0.25, "last valid input held");
+    // The model keeps stepping while the pilot is gone.
+    let (later, _) = watch
+        .until(Duration::from_secs(2), |s| s.frame >= lost.frame + 40)
+        .expect("the model stopped stepping");
+    assert!(later.has(flags::PILOT_LOST));
+    let mut station2 = spawn(&["pilot", "--prefix", &p, "--hold=-0.5,0,0,0"]);
+    let (back, _) = watch
+        .until(Duration::from_secs(5), |s| s.pilot_in[0] == -0.5)
+        .expect("the restarted station never took control");
+    assert!(!back.has(flags::PILOT_LOST));
+    assert!(model.wait().unwrap().success());
+    let _ = station2.wait();
+    drop(watch);
+    assert_no_leftovers(&p);
+}
+
+#[test]
+fn issue4_after_kill_9_of_the_model_the_next_fly_starts_cleanly() {
+    let p = prefix("model-crash");
+    let mut model = spawn(&["serve", "--prefix", &p, "--wait-subscribers", "1"]);
+    {
+        let watch = Watch::new(&p);
+        watch
+            .until(Duration::from_secs(10), |s| s.frame > 20)
+            .expect("the model never ran");
+    }
+    model.kill().unwrap();
+    model.wait().unwrap();
+    // Its services are now stale: owned by a dead process.
+    let t = "model-crash";
+    let csv = tmp(t, "after.csv");
+    let out = rotorlab(&[
+        "fly",
+        "--prefix",
+        &p,
+        "--afap",
+        "--duration",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--input-log",
+        tmp(t, "in.csv").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("flew 83 frames"), "{err}");
+    let expected = sim(t, "configs/maneuvers/lat-step.toml", "1");
+    assert!(std::fs::read(&csv).unwrap() == expected);
+    assert_no_leftovers(&p);
+}
+
+fn column(csv: &[u8], name: &str) -> Vec<f64> {
+    let text = std::str::from_utf8(csv).unwrap();
+    let mut lines = text.lines();
+    let k = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == name)
+        .unwrap();
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn issue4_nan_and_beyond_stop_inputs_are_caught_and_counted() {
+    let t = "bad-input";
+    // NaN on one axis: every sample rejected whole, the trim is flown.
+    let (a, s, _) = fly(
+        t,
+        "nan",
+        &[
+            "--pilot",
+            "hold",
+            "0.5,NaN,0,0",
+            "--duration",
+            "1",
+            "--afap",
+        ],
+    );
+    assert_eq!(s["rejected_inputs"], 83);
+    assert_eq!(s["pilot_loss_events"], 0, "a station sending NaN is alive");
+    let lat = column(&a, "stick_lat_in");
+    assert!(
+        lat.iter().all(|&v| v == lat[0]),
+        "a rejected sample moved the stick"
+    );
+    // 50 in of collective: clamped to the stop on every frame.
+    let (b, s, _) = fly(
+        t,
+        "stop",
+        &[
+            "--pilot",
+            "hold",
+            "0,0,50,-1e300",
+            "--duration",
+            "1",
+            "--afap",
+        ],
+    );
+    assert_eq!(s["clamped_inputs"], 83);
+    let col = column(&b, "stick_col_in");
+    let ped = column(&b, "stick_ped_in");
+    let stops = sim_core::config::load(&root().join("configs/psh.toml"))
+        .unwrap()
+        .rigging;
+    let (_, col_hi) = stops.col.stops();
+    let (ped_lo, _) = stops.ped.stops();
+    for (c, p) in col[1..].iter().zip(&ped[1..]) {
+        assert!(
+            (c - col_hi).abs() < 1e-9,
+            "collective {c} not at its stop {col_hi}"
+        );
+        assert!(
+            (p - ped_lo).abs() < 1e-9,
+            "pedal {p} not at its stop {ped_lo}"
+        );
+    }
+}
+
+#[test]
+fn issue4_bad_options_are_refused_with_a_reason() {
+    let out = Command::new(BIN)
+        .args(["serve", "--afap", "--prefix", &prefix("bad-opts")])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--afap needs --lockstep"));
+    let out = Command::new(BIN)
+        .args(["fly", "--pilot", "script"])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("needs a file"));
+    let out = Command::new(BIN)
+        .args(["pilot", "--prefix", "a/b", "--hold=0,0,0,0"])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("prefix `a/b`"));
+}
