@@ -9,3 +9,4 @@ pub mod history;
 pub mod plot;
 pub mod serve;
 pub mod stats;
+pub mod watch;

@@ -11,8 +11,17 @@ use rotorlab::commands::{bench, freq, linearize, response, sim, trim};
     about = "Real-time piloted helicopter simulation: launcher and analysis"
 )]
 struct Cli {
+    /// Without a command: `fly` with its defaults (the default scripted
+    /// flight, recorded to flight.rrd).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+}
+
+/// `fly`'s defaults, for a bare `rotorlab`.
+#[derive(Parser)]
+struct DefaultFly {
+    #[command(flatten)]
+    fly: rotorlab::fly::FlyArgs,
 }
 
 #[derive(Subcommand)]
@@ -35,10 +44,17 @@ enum Command {
     Serve(rotorlab::serve::ServeArgs),
     /// The pilot station (the same program as the `pilot-station` binary).
     Pilot(pilot_io::StationArgs),
+    /// The visual bridge (the same program as the `visual-bridge` binary).
+    Bridge(visual_bridge::BridgeArgs),
+    /// Follow a flight over Zenoh and print it (a remote consumer).
+    Watch(rotorlab::watch::WatchArgs),
 }
 
 fn main() -> Result<()> {
-    match Cli::parse().command {
+    let command = Cli::parse()
+        .command
+        .unwrap_or_else(|| Command::Fly(DefaultFly::parse_from(["rotorlab"]).fly));
+    match command {
         Command::Sim(a) => {
             let s = sim::run(&a)?;
             if let Some(t) = &s.trim {
@@ -157,6 +173,14 @@ fn main() -> Result<()> {
                 s.input_log.display(),
                 s.input_log.display()
             );
+            if let Some(r) = &s.recording {
+                eprintln!(
+                    "Rerun recording: {} — open it with `rerun {}` (the viewer: `pip install rerun-sdk=={}`)",
+                    r.display(),
+                    r.display(),
+                    visual_bridge::RERUN_VERSION
+                );
+            }
         }
         Command::Serve(a) => {
             let s = rotorlab::serve::run(&a)?;
@@ -172,6 +196,17 @@ fn main() -> Result<()> {
                 h.pilot_loss_events,
                 h.rejected_inputs,
                 h.clamped_inputs
+            );
+        }
+        Command::Bridge(a) => {
+            let s = visual_bridge::run(&a)?;
+            eprintln!("{}", s.describe());
+        }
+        Command::Watch(a) => {
+            let s = rotorlab::watch::run(&a, &mut |l| println!("{l}"))?;
+            eprintln!(
+                "watch: {} states ({} frames missing), {} health records",
+                s.states, s.gaps, s.health
             );
         }
         Command::Pilot(a) => {

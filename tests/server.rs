@@ -65,6 +65,8 @@ fn fly(test: &str, tag: &str, extra: &[&str]) -> (Vec<u8>, serde_json::Value, Pa
         json.to_str().unwrap(),
         "--input-log",
         log.to_str().unwrap(),
+        "--rerun",
+        "off",
     ];
     args.extend_from_slice(extra);
     rotorlab(&args);
@@ -292,6 +294,8 @@ fn issue4_after_kill_9_of_the_model_the_next_fly_starts_cleanly() {
         csv.to_str().unwrap(),
         "--input-log",
         tmp(t, "in.csv").to_str().unwrap(),
+        "--rerun",
+        "off",
     ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("flew 83 frames"), "{err}");

@@ -5,7 +5,7 @@
 
 use crate::source::{HoldSource, ReplaySource, ScriptSource, StickSource};
 use anyhow::{bail, Context, Result};
-use rotorlab_wire::clock::monotonic_ns;
+use rotorlab_wire::clock::{monotonic_ns, spin_window};
 use rotorlab_wire::types::flags;
 use rotorlab_wire::{Bus, PilotInput, SimState};
 use sim_core::Stick;
@@ -48,6 +48,14 @@ pub struct StationArgs {
     /// Stop after answering this many frames (fault-injection tests).
     #[arg(long)]
     pub max_frames: Option<u64>,
+    /// Spin up to this long (µs) around each frame's due time instead of
+    /// sleeping through it: lower latency for a little CPU. 0: never spin.
+    #[arg(long, default_value_t = 200)]
+    pub spin_us: u64,
+    /// Real-time (SCHED_FIFO) priority; 0 keeps normal scheduling.
+    /// Refused without CAP_SYS_NICE: a note, not an error.
+    #[arg(long, default_value_t = 20)]
+    pub rt_priority: i32,
 }
 
 /// What a station run did.
@@ -115,18 +123,30 @@ fn joystick_source(_: &std::path::Path) -> Result<Box<dyn StickSource>> {
 /// Run the station until the model's last frame, a signal, or `give_up_after`.
 pub fn run(a: &StationArgs) -> Result<StationSummary> {
     let mut source = source_of(a)?;
+    if a.rt_priority > 0 {
+        if let Err(e) = rotorlab_wire::clock::request_realtime(a.rt_priority) {
+            eprintln!(
+                "pilot station: real-time priority refused ({e}); running at normal priority"
+            );
+        }
+    }
     let bus = Bus::open(&a.prefix, "pilot-station")?;
     let states = bus.state_receiver(16)?;
     let inputs = bus.input_sender()?;
     let mut sum = StationSummary::default();
     let mut answered: Option<(u32, u64)> = None;
     let mut last_seen = Instant::now();
+    let mut due: Option<(u64, std::time::Duration)> = None;
     loop {
         if bus.termination_requested() {
             sum.ended_by = "stopped by signal".into();
             break;
         }
-        states.wait(Duration::from_millis(20))?;
+        let timeout = Duration::from_millis(20);
+        match due {
+            Some((at, spin)) => states.wait_hot(timeout, at, spin)?,
+            None => states.wait(timeout)?,
+        }
         let mut newest: Option<SimState> = None;
         while let Some(s) = states.try_recv()? {
             newest = Some(s);
@@ -141,6 +161,10 @@ pub fn run(a: &StationArgs) -> Result<StationSummary> {
             continue;
         };
         last_seen = Instant::now();
+        due = Some((
+            s.publish_ns + (s.dt_s * 1e9) as u64,
+            spin_window(s.dt_s, a.spin_us),
+        ));
         if s.has(flags::END) {
             sum.ended_by = "the model finished".into();
             break;

@@ -58,6 +58,24 @@ pub struct FlyArgs {
     /// Declare pilot loss after this long without input (ms).
     #[arg(long, default_value_t = 100.0)]
     pub pilot_timeout_ms: f64,
+    /// Rerun output of the visual bridge: `save FILE.rrd`, `spawn`,
+    /// `connect [URL]` or `off`.
+    #[arg(long, num_args = 1..=2, value_names = ["MODE", "TARGET"],
+          default_values = ["save", "flight.rrd"])]
+    pub rerun: Vec<String>,
+    /// Publish state and health on Zenoh (see docs/TELEMETRY.md).
+    #[arg(long)]
+    pub zenoh: bool,
+    /// Zenoh endpoints the bridge listens on.
+    #[arg(long)]
+    pub zenoh_listen: Vec<String>,
+    /// Accept pilot input from Zenoh (off by default).
+    #[arg(long)]
+    pub remote_pilot: bool,
+    /// Processes spin up to this long (µs) around each frame's due time
+    /// instead of sleeping through it. 0: never spin.
+    #[arg(long, default_value_t = 200)]
+    pub spin_us: u64,
 }
 
 /// The pilot as parsed from `--pilot`.
@@ -186,6 +204,8 @@ pub struct FlySummary {
     pub realtime_factor: f64,
     pub wall_s: f64,
     pub input_log: PathBuf,
+    /// The Rerun recording written, if any.
+    pub recording: Option<PathBuf>,
     pub final_state: Option<FinalState>,
 }
 
@@ -263,8 +283,21 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
 
     let mut station_args = vec!["pilot".into(), "--prefix".into(), prefix.clone()];
     station_args.extend(pilot.station_args());
+    station_args.push(format!("--spin-us={}", a.spin_us));
     let mut station = spawn(&station_args, "pilot station")?;
 
+    let bridge_args = bridge_args(a, &prefix);
+    let mut bridge = match &bridge_args {
+        Some(args) => match spawn(args, "visual bridge") {
+            Ok(c) => Some(c),
+            Err(e) => {
+                let _ = station.kill();
+                return Err(e);
+            }
+        },
+        None => None,
+    };
+    let subscribers = 2 + bridge.is_some() as usize;
     let mut serve_args: Vec<String> = vec![
         "serve".into(),
         "--prefix".into(),
@@ -272,11 +305,12 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         "--config".into(),
         a.config.display().to_string(),
         "--wait-subscribers".into(),
-        "2".into(),
+        subscribers.to_string(),
         "--input-log".into(),
         a.input_log.display().to_string(),
         "--pilot-timeout-ms".into(),
         a.pilot_timeout_ms.to_string(),
+        format!("--spin-us={}", a.spin_us),
     ];
     if let Some(v) = a.speed {
         serve_args.extend(["--speed".into(), v.to_string()]);
@@ -297,6 +331,9 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         Ok(c) => c,
         Err(e) => {
             let _ = station.kill();
+            if let Some(b) = bridge.as_mut() {
+                let _ = b.kill();
+            }
             return Err(e);
         }
     };
@@ -312,7 +349,15 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     let mut station_down = false;
     let mut last_progress = Instant::now();
     let outcome: Result<()> = (|| loop {
-        states.wait(Duration::from_millis(20))?;
+        let timeout = Duration::from_millis(20);
+        match &rec.last {
+            Some(s) => states.wait_hot(
+                timeout,
+                s.publish_ns + (s.dt_s * 1e9) as u64,
+                rotorlab_wire::clock::spin_window(s.dt_s, a.spin_us),
+            )?,
+            None => states.wait(timeout)?,
+        }
         while let Some(s) = states.try_recv()? {
             rec.take(&s)?;
         }
@@ -331,6 +376,14 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
                 return Ok(());
             }
             bail!("the model process exited ({st}) before the end of the flight");
+        }
+        if let Some(b) = bridge.as_mut() {
+            if let Some(st) = ended(b) {
+                bridge = None;
+                progress(&format!(
+                    "visual bridge exited ({st}); the flight goes on without it"
+                ));
+            }
         }
         if !station_down {
             if let Some(st) = ended(&mut station) {
@@ -371,12 +424,19 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     }
     let model_status = reap(&mut model, grace);
     let _ = reap(&mut station, grace);
+    // The bridge flushes its recording after the last frame.
+    let bridge_status = bridge.as_mut().map(|b| reap(b, Duration::from_secs(60)));
     outcome?;
     if model_status.is_some_and(|s| !s.success()) {
         bail!(
             "the model process failed ({})",
             model_status.map_or("killed".into(), |s| s.to_string())
         );
+    }
+    if let Some(Some(st)) = bridge_status {
+        if !st.success() {
+            bail!("the visual bridge failed ({st}); the recording may be incomplete");
+        }
     }
     if rec.missed_frames > 0 {
         bail!(
@@ -414,12 +474,43 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         realtime_factor: h.realtime_factor,
         wall_s: t0.elapsed().as_secs_f64(),
         input_log: a.input_log.clone(),
+        recording: match a.rerun.as_slice() {
+            [m, f] if m == "save" => Some(PathBuf::from(f)),
+            _ => None,
+        },
         final_state: rec.last.as_ref().map(FinalState::of),
     };
     if let Some(path) = &a.summary_json {
         write_json(path, &summary)?;
     }
     Ok(summary)
+}
+
+/// The bridge's command line, or None when it has nothing to do.
+fn bridge_args(a: &FlyArgs, prefix: &str) -> Option<Vec<String>> {
+    let rerun_on = a.rerun.first().is_some_and(|m| m != "off");
+    if !rerun_on && !a.zenoh && !a.remote_pilot {
+        return None;
+    }
+    let mut v: Vec<String> = vec![
+        "bridge".into(),
+        "--prefix".into(),
+        prefix.into(),
+        "--config".into(),
+        a.config.display().to_string(),
+        "--rerun".into(),
+    ];
+    v.extend(a.rerun.iter().cloned());
+    if a.zenoh {
+        v.push("--zenoh".into());
+    }
+    if a.remote_pilot {
+        v.push("--remote-pilot".into());
+    }
+    for e in &a.zenoh_listen {
+        v.push(format!("--zenoh-listen={e}"));
+    }
+    Some(v)
 }
 
 fn write_json(path: &Path, v: &impl Serialize) -> Result<()> {

@@ -69,6 +69,14 @@ pub struct ServeArgs {
     /// Give up waiting for subscribers after this long (s) and start anyway.
     #[arg(long, default_value_t = 10.0)]
     pub wait_timeout_s: f64,
+    /// In lock-step, spin up to this long (µs) for the pilot's answer
+    /// before sleeping. 0: never spin.
+    #[arg(long, default_value_t = 200)]
+    pub spin_us: u64,
+    /// Real-time (SCHED_FIFO) priority of the loop when paced; 0 keeps
+    /// normal scheduling. Refused without CAP_SYS_NICE: a note, not an error.
+    #[arg(long, default_value_t = 20)]
+    pub rt_priority: i32,
 }
 
 /// What a served run did.
@@ -292,6 +300,11 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     if let Some(h) = a.altitude_ft {
         p.initial.altitude = h;
     }
+    if a.rt_priority > 0 && !a.afap {
+        if let Err(e) = rotorlab_wire::clock::request_realtime(a.rt_priority) {
+            eprintln!("serve: real-time priority refused ({e}); running at normal priority");
+        }
+    }
     let bus = Bus::open(&a.prefix, "rotorlab-model")?;
     if bus.cleaned_dead_nodes > 0 {
         eprintln!(
@@ -350,6 +363,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         overruns: 0,
     };
     let steps_limit = a.duration.map(|d| (d / dt).round() as u64);
+    let spin = rotorlab_wire::clock::spin_window(dt, a.spin_us);
     let mut pacer = Pacer::new(t_start, dt_ns);
     let mut timing = Timing::default();
     let mut steps = 0u64;
@@ -387,7 +401,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
                     break;
                 }
                 let left = rt.link.remaining_ns(now).clamp(1_000, 10_000_000);
-                inputs.wait(Duration::from_nanos(left))?;
+                inputs.wait_hot(Duration::from_nanos(left), now, spin)?;
             }
         } else {
             drain(&inputs, &mut rt, &clock, &mut timing.hop)?;

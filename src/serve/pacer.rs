@@ -25,7 +25,7 @@ pub struct MonotonicClock {
 impl Default for MonotonicClock {
     fn default() -> Self {
         MonotonicClock {
-            spin: Duration::from_micros(150),
+            spin: Duration::from_micros(60),
         }
     }
 }

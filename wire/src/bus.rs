@@ -7,6 +7,7 @@
 //! service: the sender notifies after publishing, so a receiver sleeps in
 //! the kernel until data arrives instead of polling.
 
+use crate::clock::monotonic_ns;
 use crate::names::{NameError, ServiceNames};
 use crate::types::{Health, PilotInput, SimCommand, SimState};
 use iceoryx2::port::listener::Listener;
@@ -107,6 +108,7 @@ impl Bus {
     /// reopen their services (iceoryx2 issues #601 and #1584).
     pub fn open(prefix: &str, node_name: &str) -> Result<Bus, BusError> {
         set_log_level(LogLevel::Error);
+        crate::clock::tighten_timer_slack();
         let names = ServiceNames::new(prefix)?;
         let node_err = |reason: String| BusError::Node {
             node: node_name.to_string(),
@@ -340,6 +342,56 @@ impl<T: Debug + ZeroCopySend + Copy + 'static> Receiver<T> {
                 Ok(())
             }
         }
+    }
+
+    /// Like [`Receiver::wait`], but spin instead of sleeping within `spin`
+    /// of `expected_ns` (CLOCK_MONOTONIC), when the next sample is due.
+    /// Waking a sleeping process costs tens of microseconds on a virtual
+    /// machine; spinning a short window around a known deadline does not.
+    pub fn wait_hot(
+        &self,
+        timeout: Duration,
+        expected_ns: u64,
+        spin: Duration,
+    ) -> Result<(), BusError> {
+        let Some(l) = &self.listener else {
+            return self.wait(timeout);
+        };
+        let spin = spin.as_nanos() as u64;
+        let t0 = monotonic_ns();
+        let deadline = t0 + timeout.as_nanos() as u64;
+        // Samples come at or just after their due time, so the window
+        // opens a quarter of the way before it.
+        let start_spin = expected_ns.saturating_sub(spin / 4);
+        // Nap in short sleeps (the listener's timed wait can oversleep by
+        // a millisecond), looking for early data between them.
+        let nap_end = start_spin.min(deadline);
+        loop {
+            let now = monotonic_ns();
+            if now >= nap_end || self.subscriber.has_samples().unwrap_or(true) {
+                break;
+            }
+            std::thread::sleep(Duration::from_nanos((nap_end - now).min(2_000_000)));
+        }
+        let stop = (expected_ns + spin).min(deadline);
+        loop {
+            if self.subscriber.has_samples().unwrap_or(true) {
+                // Consume the notification that came with it, so the next
+                // nap is not cut short.
+                let _ = l.try_wait(|_| {});
+                return Ok(());
+            }
+            let now = monotonic_ns();
+            if now >= stop {
+                break;
+            }
+            std::hint::spin_loop();
+        }
+        let now = monotonic_ns();
+        if now < deadline {
+            self.wait(Duration::from_nanos(deadline - now))?;
+        }
+        Ok(())
     }
 
     /// Publishers connected to this stream now.

@@ -48,7 +48,8 @@ fn button(name: &str) -> Option<Button> {
 
 /// A gamepad or joystick read through gilrs.
 pub struct JoystickSource {
-    gilrs: Gilrs,
+    /// None when the joystick subsystem could not be opened at all.
+    gilrs: Option<Gilrs>,
     pad: Option<GamepadId>,
     profile: Profile,
     axes: [Axis; 4],
@@ -78,13 +79,22 @@ impl JoystickSource {
                 ))
             })?;
         }
-        let gilrs = Gilrs::new()
-            .map_err(|e| SourceError::Device(format!("cannot open the joystick subsystem: {e}")))?;
-        let pad = gilrs.gamepads().next().map(|(id, g)| {
-            eprintln!("joystick: {} ({} profile)", g.name(), profile.name);
-            id
+        let gilrs = match Gilrs::new() {
+            Ok(g) => Some(g),
+            Err(e) => {
+                eprintln!(
+                    "joystick: cannot open the joystick subsystem ({e}); flying hands-off (trim)"
+                );
+                None
+            }
+        };
+        let pad = gilrs.as_ref().and_then(|g| {
+            g.gamepads().next().map(|(id, pad)| {
+                eprintln!("joystick: {} ({} profile)", pad.name(), profile.name);
+                id
+            })
         });
-        if pad.is_none() {
+        if gilrs.is_some() && pad.is_none() {
             eprintln!("joystick: no device found; flying hands-off (trim) until one is connected");
         }
         Ok(JoystickSource {
@@ -104,17 +114,19 @@ impl StickSource for JoystickSource {
     }
 
     fn sample(&mut self, s: &SimState) -> Result<(Stick, u32), SourceError> {
-        while let Some(ev) = self.gilrs.next_event() {
-            if self.pad.is_none() {
-                eprintln!("joystick: {} connected", self.gilrs.gamepad(ev.id).name());
-                self.pad = Some(ev.id);
-            }
-        }
         let mut defl = [0.0; 4];
         let mut centred = [true; 4];
         let mut held = [false; 5];
-        if let Some(id) = self.pad {
-            let g = self.gilrs.gamepad(id);
+        if let Some(gilrs) = self.gilrs.as_mut() {
+            while let Some(ev) = gilrs.next_event() {
+                if self.pad.is_none() {
+                    eprintln!("joystick: {} connected", gilrs.gamepad(ev.id).name());
+                    self.pad = Some(ev.id);
+                }
+            }
+        }
+        if let (Some(id), Some(gilrs)) = (self.pad, self.gilrs.as_ref()) {
+            let g = gilrs.gamepad(id);
             if g.is_connected() {
                 for k in 0..4 {
                     let raw = g.axis_data(self.axes[k]).map_or(0.0, |d| d.value() as f64);
