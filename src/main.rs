@@ -205,8 +205,8 @@ fn main() -> Result<()> {
         Command::Watch(a) => {
             let s = rotorlab::watch::run(&a, &mut |l| println!("{l}"))?;
             eprintln!(
-                "watch: {} states ({} frames missing), {} health records",
-                s.states, s.gaps, s.health
+                "watch: {} states ({} frames missing), {} health records; model publish to here p50 {:.0} us, p99 {:.0} us (same machine only)",
+                s.states, s.gaps, s.health, s.latency_p50_us, s.latency_p99_us
             );
         }
         Command::Pilot(a) => {

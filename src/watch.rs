@@ -32,6 +32,10 @@ pub struct WatchSummary {
     /// Frame numbers skipped between consecutive states.
     pub gaps: u64,
     pub health: u64,
+    /// Model publish to this process receiving it over Zenoh (µs); only
+    /// meaningful on the machine that runs the model.
+    pub latency_p50_us: f64,
+    pub latency_p99_us: f64,
 }
 
 pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
@@ -57,6 +61,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
     let mut sum = WatchSummary::default();
     let mut last: Option<u64> = None;
     let mut next_print = f64::NEG_INFINITY;
+    let mut latency = crate::stats::Histogram::default();
     loop {
         if a.duration.is_some_and(|d| t0.elapsed().as_secs_f64() > d) {
             break;
@@ -68,6 +73,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             continue;
         };
         let s = StateRecord::decode(&sample.payload().to_bytes()).context("state payload")?;
+        latency.record_ns(rotorlab_wire::clock::monotonic_ns().saturating_sub(s.publish_ns));
         if let Some(f) = last {
             sum.gaps += s.frame.saturating_sub(f + 1);
         }
@@ -106,5 +112,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             break;
         }
     }
+    sum.latency_p50_us = latency.quantile_us(0.5);
+    sum.latency_p99_us = latency.quantile_us(0.99);
     Ok(sum)
 }

@@ -13,7 +13,7 @@ pub const HEALTH_MAGIC: u32 = u32::from_le_bytes(*b"RLH1");
 /// "RLP1": remote pilot input, version 1.
 pub const PILOT_MAGIC: u32 = u32::from_le_bytes(*b"RLP1");
 
-pub const STATE_LEN: usize = 344;
+pub const STATE_LEN: usize = 352;
 pub const HEALTH_LEN: usize = 104;
 pub const PILOT_LEN: usize = 72;
 
@@ -128,6 +128,9 @@ pub struct StateRecord {
     pub flap_rad: [f64; 8],
     pub lag_rad: [f64; 8],
     pub azimuth_rad: [f64; 8],
+    /// CLOCK_MONOTONIC when the model published the frame (ns): latency
+    /// for consumers on the same machine.
+    pub publish_ns: u64,
 }
 
 impl StateRecord {
@@ -151,6 +154,7 @@ impl StateRecord {
             flap_rad: s.flap_rad,
             lag_rad: s.lag_rad,
             azimuth_rad: s.azimuth_rad,
+            publish_ns: s.publish_ns,
         }
     }
 
@@ -178,6 +182,7 @@ impl StateRecord {
                 o.f32s(&self.flap_rad);
                 o.f32s(&self.lag_rad);
                 o.f32s(&self.azimuth_rad);
+                o.u64(self.publish_ns);
                 o.0
             }
         }
@@ -227,6 +232,7 @@ impl StateRecord {
             flap_rad: i.f32s(),
             lag_rad: i.f32s(),
             azimuth_rad: i.f32s(),
+            publish_ns: i.u64(),
         })
     }
 }
