@@ -5,7 +5,9 @@
 #
 #   benches/realtime.sh [SECONDS] [--load]
 #
-# Prints one line per run from the flight's --summary-json.
+# Each flight is the full set of processes `rotorlab fly` starts: model,
+# pilot station (holding the trim) and the visual bridge recording to
+# flight.rrd. Prints one line per run from the flight's --summary-json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs="${1:-60}"
@@ -38,3 +40,4 @@ echo "load: ${load:-none}; ${secs} s each"
 run "83Hz"
 run "1kHz" --steps-per-rev 290
 run "83Hz-lockstep" --lockstep
+run "lockstep-afap" --afap

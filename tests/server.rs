@@ -397,3 +397,60 @@ fn issue4_bad_options_are_refused_with_a_reason() {
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("prefix `a/b`"));
 }
+
+#[test]
+fn issue4_commands_freeze_run_save_restore_reset_and_quit() {
+    use rotorlab_wire::{CommandKind, SimCommand};
+    let p = prefix("commands");
+    let watch = Watch::new(&p);
+    let bus = Bus::open(&p, "test-commander").unwrap();
+    let tx = bus.command_sender().unwrap();
+    let mut model = spawn(&["serve", "--prefix", &p, "--wait-subscribers", "1"]);
+    let send = |k: CommandKind, slot: u32, kt: f64| {
+        let mut c = SimCommand::new(k);
+        c.slot = slot;
+        c.speed_kt = kt;
+        c.altitude_ft = f64::NAN; // keep the config's altitude
+        tx.send(c).unwrap();
+    };
+    let long = Duration::from_secs(10);
+    let (s, _) = watch.until(long, |s| s.frame >= 20).unwrap();
+    send(CommandKind::Save, 1, 0.0);
+    let saved_frame = s.frame;
+    send(CommandKind::Freeze, 0, 0.0);
+    let (f, _) = watch.until(long, |s| s.has(flags::FROZEN)).unwrap();
+    std::thread::sleep(Duration::from_millis(200));
+    let (g, _) = watch.until(long, |s| s.has(flags::FROZEN)).unwrap();
+    assert_eq!(f.frame, g.frame, "time moved while frozen");
+    send(CommandKind::Run, 0, 0.0);
+    let (ran, _) = watch
+        .until(long, |s| !s.has(flags::FROZEN) && s.frame > g.frame + 10)
+        .expect("did not run again");
+    send(CommandKind::Restore, 1, 0.0);
+    let (r, _) = watch.until(long, |s| s.epoch == 1).unwrap();
+    assert!(r.time_s < ran.time_s, "restore did not go back in time");
+    assert!(
+        (r.time_s - saved_frame as f64 * r.dt_s).abs() < 5.0 * r.dt_s,
+        "restored to {} s, saved near {} s",
+        r.time_s,
+        saved_frame as f64 * r.dt_s
+    );
+    assert!(r.frame > g.frame, "the run's frame counter never goes back");
+    send(CommandKind::Reset, 0, 60.0);
+    let (z, _) = watch.until(long, |s| s.epoch == 2).unwrap();
+    let kt = z.airspeed_fps / sim_core::trim::KT_TO_FPS;
+    assert!((kt - 60.0).abs() < 0.5, "reset to {kt} kt");
+    tx.send(SimCommand {
+        kind: 99,
+        ..SimCommand::new(CommandKind::Run)
+    })
+    .unwrap();
+    send(CommandKind::Quit, 0, 0.0);
+    let (end, _) = watch.until(long, |s| s.has(flags::END)).unwrap();
+    assert_eq!(end.epoch, 2);
+    assert!(model.wait().unwrap().success());
+    drop(watch);
+    drop(tx);
+    drop(bus);
+    assert_no_leftovers(&p);
+}

@@ -243,7 +243,12 @@ fn duration_of(a: &FlyArgs, pilot: &Pilot, dt: f64) -> Result<Option<f64>> {
             let log = rotorlab_wire::input_log::InputLog::load(f)?;
             log.last_frame().map(|n| (n + 1) as f64 * dt)
         }
-        Pilot::Joystick(_) | Pilot::Hold(_) => None,
+        Pilot::Joystick(f) => {
+            // Refuse a bad profile here, before any process starts.
+            pilot_io::joystick::profile::Profile::load(f)?;
+            None
+        }
+        Pilot::Hold(_) => None,
     })
 }
 

@@ -98,6 +98,9 @@ struct Runtime {
     frozen: bool,
     diverged: bool,
     lockstep: bool,
+    /// Lock-step without pacing: the model is waiting when an input lands,
+    /// so sample-to-receipt is the transport's latency.
+    measure_hop: bool,
     last_input_flags: u32,
     guard: StickGuard,
     link: PilotLink,
@@ -151,7 +154,7 @@ impl Runtime {
             self.link.heard(now);
             return;
         }
-        if self.lockstep {
+        if self.measure_hop {
             hop.record_ns(now.saturating_sub(i.sample_ns));
         }
         match self.guard.check(i.stick_in, self.model.trim()) {
@@ -356,6 +359,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         frozen: false,
         diverged: false,
         lockstep: a.lockstep,
+        measure_hop: a.lockstep && a.afap,
         last_input_flags: 0,
         link: PilotLink::new(timeout_ns, dt_ns, t_start),
         snapshots: BTreeMap::new(),

@@ -152,11 +152,13 @@ pub fn run(a: &BridgeArgs) -> Result<BridgeSummary> {
                     sum.dropped_frames += s.frame - f - 1;
                 }
                 last_frame = Some(s.frame);
-                if let Some(sc) = scene.as_mut() {
-                    sc.state(&s)?;
-                }
+                // Zenoh first: remote consumers should not wait for the
+                // recording.
                 if let Some(z) = &zenoh {
                     z.state(&s)?;
+                }
+                if let Some(sc) = scene.as_mut() {
+                    sc.state(&s)?;
                 }
                 sum.frames += 1;
             }

@@ -10,7 +10,7 @@
 use crate::clock::monotonic_ns;
 use crate::names::{NameError, ServiceNames};
 use crate::types::{Health, PilotInput, SimCommand, SimState};
-use iceoryx2::port::listener::Listener;
+use iceoryx2::port::listener::{Listener, ListenerWaitError};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
@@ -330,13 +330,15 @@ impl<T: Debug + ZeroCopySend + Copy + 'static> Receiver<T> {
     /// event service this sleeps the whole timeout.
     pub fn wait(&self, timeout: Duration) -> Result<(), BusError> {
         match &self.listener {
-            Some(l) => l
-                .timed_wait(|_| {}, timeout)
-                .map(|_| ())
-                .map_err(|e| BusError::Receive {
+            Some(l) => match l.timed_wait(|_| {}, timeout) {
+                // A signal cut the wait short: the caller's loop asks the
+                // node whether it was a termination request.
+                Ok(_) | Err(ListenerWaitError::InterruptSignal) => Ok(()),
+                Err(e) => Err(BusError::Receive {
                     service: self.service.clone(),
                     reason: format!("{e:?}"),
                 }),
+            },
             None => {
                 std::thread::sleep(timeout);
                 Ok(())

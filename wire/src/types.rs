@@ -224,8 +224,9 @@ pub struct Health {
     pub clamped_inputs: u64,
     pub late_inputs: u64,
     pub unknown_commands: u64,
-    /// Pilot sample to model wake-up (µs), measured while the model waits
-    /// in lock-step; 0 otherwise.
+    /// Pilot sample to model wake-up (µs), measured in unpaced lock-step
+    /// (`--afap`), where the model is waiting when the input lands; 0
+    /// otherwise.
     pub input_hop_p50_us: f64,
     pub input_hop_p99_us: f64,
     /// Frames stepped since the start.
