@@ -365,15 +365,21 @@ impl<T: Debug + ZeroCopySend + Copy + 'static> Receiver<T> {
         // Samples come at or just after their due time, so the window
         // opens a quarter of the way before it.
         let start_spin = expected_ns.saturating_sub(spin / 4);
-        // Nap in short sleeps (the listener's timed wait can oversleep by
-        // a millisecond), looking for early data between them.
+        // Nap on the listener, which wakes at once when data comes early
+        // (an unpaced run), but can oversleep its timeout by about a
+        // millisecond; so the last 2 ms before the window are short sleeps
+        // that look for data between them.
         let nap_end = start_spin.min(deadline);
+        const MARGIN: u64 = 2_000_000;
+        if nap_end > t0 + MARGIN {
+            self.wait(Duration::from_nanos(nap_end - t0 - MARGIN))?;
+        }
         loop {
             let now = monotonic_ns();
             if now >= nap_end || self.subscriber.has_samples().unwrap_or(true) {
                 break;
             }
-            std::thread::sleep(Duration::from_nanos((nap_end - now).min(2_000_000)));
+            std::thread::sleep(Duration::from_nanos((nap_end - now).min(200_000)));
         }
         let stop = (expected_ns + spin).min(deadline);
         loop {
