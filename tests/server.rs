@@ -236,20 +236,35 @@ fn issue4_pilot_crash_is_flagged_within_100_ms_and_a_new_station_resumes() {
     station.kill().unwrap(); // SIGKILL
     let killed = Instant::now();
     station.wait().unwrap();
-    let (lost, seen) = watch
-        .until(Duration::from_secs(2), |s| s.has(flags::PILOT_LOST))
-        .expect("pilot loss never flagged");
-    let after = seen.duration_since(killed);
+    let mut last_input: Option<SimState> = None;
+    let mut lost: Option<(SimState, Instant)> = None;
+    let t0 = Instant::now();
+    while lost.is_none() && t0.elapsed() < Duration::from_secs(2) {
+        if let Some(s) = watch.next(Duration::from_millis(50)) {
+            if s.has(flags::PILOT_LOST) {
+                lost = Some((s, Instant::now()));
+            } else if last_input.is_none_or(|l| s.input_seq > l.input_seq) {
+                last_input = Some(s);
+            }
+        }
+    }
+    let (lost, seen) = lost.expect("pilot loss never flagged");
+    // In the model's own frames: from the last input applied to the first
+    // state that carries the flag.
+    let last = last_input.expect("no input before the kill");
+    let model_ms = (lost.frame - last.frame) as f64 * lost.dt_s * 1e3;
+    let wall = seen.duration_since(killed);
     eprintln!(
-        "pilot loss flagged {:.1} ms after kill -9",
-        after.as_secs_f64() * 1e3
+        "pilot loss flagged {model_ms:.1} ms after the last input (model frames), {:.1} ms after kill -9 (wall, seen here)",
+        wall.as_secs_f64() * 1e3
     );
-    // Timeout 100 ms from the last input, which came at most one frame
-    // (12 ms) before the kill; the flag is published on the next frame.
     assert!(
-        after < Duration::from_millis(100),
-        "flagged after {after:?}"
+        model_ms <= 100.0,
+        "flagged {model_ms} ms after the last input"
     );
+    // The wall-clock figure also carries this machine's scheduling; a
+    // gross failure (a missed timeout) would be far beyond this bound.
+    assert!(wall < Duration::from_millis(150), "flagged after {wall:?}");
     assert_eq!(lost.pilot_loss_events, 1);
     assert_eq!(lost.pilot_in[0], 0.25, "last valid input held");
     // The model keeps stepping while the pilot is gone.
