@@ -64,6 +64,14 @@ impl StickGuard {
 mod tests {
     use super::*;
 
+    /// The 115 kt trim, roughly.
+    const TRIM: Stick = Stick {
+        lat: 4.7,
+        lon: 4.3,
+        col: 10.5,
+        ped: 2.6,
+    };
+
     fn guard() -> StickGuard {
         let p = sim_core::config::load(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -76,12 +84,7 @@ mod tests {
     #[test]
     fn inside_the_stops_passes_bit_for_bit() {
         let mut g = guard();
-        let trim = Stick {
-            lat: 4.7,
-            lon: 4.3,
-            col: 10.5,
-            ped: 2.6,
-        };
+        let trim = TRIM;
         let v = [0.1 + 0.2, -1.0 / 3.0, 0.5, -0.25];
         let Verdict::Accepted(s) = g.check(v, trim) else {
             panic!()
@@ -92,12 +95,7 @@ mod tests {
     #[test]
     fn nan_is_rejected_and_beyond_stop_is_clamped_and_both_counted() {
         let mut g = guard();
-        let trim = Stick {
-            lat: 4.7,
-            lon: 4.3,
-            col: 10.5,
-            ped: 2.6,
-        };
+        let trim = TRIM;
         assert_eq!(g.check([f64::NAN, 0.0, 0.0, 0.0], trim), Verdict::Rejected);
         assert_eq!(
             g.check([0.0, f64::INFINITY, 0.0, 0.0], trim),

@@ -41,6 +41,18 @@ pub enum BusError {
     Receive { service: String, reason: String },
 }
 
+/// Maps the iceoryx2 error of creating a `port` on `service`.
+fn port_error<'a, E: Debug>(
+    service: &'a str,
+    port: &'static str,
+) -> impl FnOnce(E) -> BusError + 'a {
+    move |e| BusError::Port {
+        service: service.to_string(),
+        port,
+        reason: format!("{e:?}"),
+    }
+}
+
 /// Limits of one publish-subscribe stream.
 #[derive(Debug, Clone, Copy)]
 struct Qos {
@@ -188,25 +200,19 @@ impl Bus {
         q: Qos,
     ) -> Result<Sender<T>, BusError> {
         let factory = self.pubsub::<T>(&service, q)?;
-        let port_err = |port, reason: String| BusError::Port {
-            service: service.clone(),
-            port,
-            reason,
-        };
         let publisher = factory
             .publisher_builder()
             .backpressure_strategy(BackpressureStrategy::DiscardData)
             .create()
-            .map_err(|e| port_err("publisher", format!("{e:?}")))?;
-        let notifier = match event {
-            Some(ev) => Some(
+            .map_err(port_error(&service, "publisher"))?;
+        let notifier = event
+            .map(|ev| {
                 self.event(&ev)?
                     .notifier_builder()
                     .create()
-                    .map_err(|e| port_err("notifier", format!("{e:?}")))?,
-            ),
-            None => None,
-        };
+                    .map_err(port_error(&service, "notifier"))
+            })
+            .transpose()?;
         Ok(Sender {
             service,
             factory,
@@ -223,25 +229,19 @@ impl Bus {
         buffer: usize,
     ) -> Result<Receiver<T>, BusError> {
         let factory = self.pubsub::<T>(&service, q)?;
-        let port_err = |port, reason: String| BusError::Port {
-            service: service.clone(),
-            port,
-            reason,
-        };
         let subscriber = factory
             .subscriber_builder()
             .buffer_size(buffer.clamp(1, q.buffer))
             .create()
-            .map_err(|e| port_err("subscriber", format!("{e:?}")))?;
-        let listener = match event {
-            Some(ev) => Some(
+            .map_err(port_error(&service, "subscriber"))?;
+        let listener = event
+            .map(|ev| {
                 self.event(&ev)?
                     .listener_builder()
                     .create()
-                    .map_err(|e| port_err("listener", format!("{e:?}")))?,
-            ),
-            None => None,
-        };
+                    .map_err(port_error(&service, "listener"))
+            })
+            .transpose()?;
         Ok(Receiver {
             service,
             factory,
