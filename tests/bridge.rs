@@ -1,31 +1,16 @@
 //! The visual bridge with real processes: the Rerun recording it writes,
 //! its Zenoh publication, a dead bridge, and the remote-pilot switch.
 
-use rotorlab_wire::bus::Receiver;
-use rotorlab_wire::{Bus, SimState};
+use rotorlab_wire::SimState;
+
+mod procs;
+use procs::{prefix, root, tmp, Watch, BIN};
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 use visual_bridge::telemetry::{Encoding, PilotRecord, StateRecord};
 use visual_bridge::zenoh_link::{keys, open, Endpoints};
 use zenoh::Wait;
-
-const BIN: &str = env!("CARGO_BIN_EXE_rotorlab");
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tmp(test: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rotorlab-bridge-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn prefix(test: &str) -> String {
-    format!("b{}-{test}", std::process::id())
-}
 
 fn spawn(args: &[String]) -> Child {
     Command::new(BIN)
@@ -222,32 +207,6 @@ fn issue5_zenoh_subscriber_gets_every_frame_at_the_model_rate_for_10_s() {
     assert!(model.wait().unwrap().success());
     let _ = pilot.wait();
     let _ = b.wait();
-}
-
-/// A shared-memory subscriber in the test process.
-struct Watch {
-    _bus: Bus,
-    rx: Receiver<SimState>,
-}
-
-impl Watch {
-    fn new(p: &str) -> Watch {
-        let bus = Bus::open(p, "test-watch").unwrap();
-        let rx = bus.state_receiver(2048).unwrap();
-        Watch { _bus: bus, rx }
-    }
-    /// Frames received over `d` of wall time: (first, last, count).
-    fn over(&self, d: Duration) -> Vec<SimState> {
-        let t0 = Instant::now();
-        let mut v = Vec::new();
-        while t0.elapsed() < d {
-            while let Some(s) = self.rx.try_recv().unwrap() {
-                v.push(s);
-            }
-            self.rx.wait(Duration::from_millis(5)).unwrap();
-        }
-        v
-    }
 }
 
 fn rate(v: &[SimState], wall: Duration) -> f64 {

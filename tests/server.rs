@@ -5,25 +5,12 @@
 use rotorlab_wire::bus::any_service_exists;
 use rotorlab_wire::types::flags;
 use rotorlab_wire::{Bus, ServiceNames, SimState};
-use std::path::{Path, PathBuf};
+
+mod procs;
+use procs::{prefix, root, tmp, Watch, BIN};
+use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_rotorlab");
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn tmp(test: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rotorlab-server-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d.join(name)
-}
-
-fn prefix(test: &str) -> String {
-    format!("t{}-{test}", std::process::id())
-}
 
 fn rotorlab(args: &[&str]) -> Output {
     let out = Command::new(BIN)
@@ -176,42 +163,6 @@ fn issue4_real_time_and_as_fast_as_possible_agree() {
         rt == af,
         "real-time and as-fast-as-possible histories differ"
     );
-}
-
-/// A subscriber in the test process.
-struct Watch {
-    _bus: Bus,
-    rx: rotorlab_wire::bus::Receiver<SimState>,
-}
-
-impl Watch {
-    fn new(prefix: &str) -> Watch {
-        let bus = Bus::open(prefix, "test-watch").unwrap();
-        let rx = bus.state_receiver(2048).unwrap();
-        Watch { _bus: bus, rx }
-    }
-    /// The next state, waiting up to `limit`.
-    fn next(&self, limit: Duration) -> Option<SimState> {
-        let t0 = Instant::now();
-        while t0.elapsed() < limit {
-            if let Some(s) = self.rx.try_recv().unwrap() {
-                return Some(s);
-            }
-            self.rx.wait(Duration::from_millis(5)).unwrap();
-        }
-        None
-    }
-    fn until(&self, limit: Duration, f: impl Fn(&SimState) -> bool) -> Option<(SimState, Instant)> {
-        let t0 = Instant::now();
-        while t0.elapsed() < limit {
-            if let Some(s) = self.next(Duration::from_millis(50)) {
-                if f(&s) {
-                    return Some((s, Instant::now()));
-                }
-            }
-        }
-        None
-    }
 }
 
 #[test]

@@ -1,0 +1,82 @@
+//! What the process-level tests (server.rs, bridge.rs) share: the binary,
+//! per-test paths and prefixes, and a state subscriber in the test process.
+#![allow(dead_code)] // each test file uses its own subset
+
+use rotorlab_wire::bus::Receiver;
+use rotorlab_wire::{Bus, SimState};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+pub const BIN: &str = env!("CARGO_BIN_EXE_rotorlab");
+
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A file in this test's own temporary folder.
+pub fn tmp(test: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rotorlab-it-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// A service prefix no other test (or run) uses.
+pub fn prefix(test: &str) -> String {
+    format!("t{}-{test}", std::process::id())
+}
+
+/// A shared-memory state subscriber in the test process.
+pub struct Watch {
+    _bus: Bus,
+    rx: Receiver<SimState>,
+}
+
+impl Watch {
+    pub fn new(prefix: &str) -> Watch {
+        let bus = Bus::open(prefix, "test-watch").unwrap();
+        let rx = bus.state_receiver(2048).unwrap();
+        Watch { _bus: bus, rx }
+    }
+
+    /// The next state, waiting up to `limit`.
+    pub fn next(&self, limit: Duration) -> Option<SimState> {
+        let t0 = Instant::now();
+        while t0.elapsed() < limit {
+            if let Some(s) = self.rx.try_recv().unwrap() {
+                return Some(s);
+            }
+            self.rx.wait(Duration::from_millis(5)).unwrap();
+        }
+        None
+    }
+
+    /// The first state for which `f` holds, and when it came.
+    pub fn until(
+        &self,
+        limit: Duration,
+        f: impl Fn(&SimState) -> bool,
+    ) -> Option<(SimState, Instant)> {
+        let t0 = Instant::now();
+        while t0.elapsed() < limit {
+            if let Some(s) = self.next(Duration::from_millis(50)) {
+                if f(&s) {
+                    return Some((s, Instant::now()));
+                }
+            }
+        }
+        None
+    }
+
+    /// Every state received over `d` of wall time.
+    pub fn over(&self, d: Duration) -> Vec<SimState> {
+        let t0 = Instant::now();
+        let mut v = Vec::new();
+        while t0.elapsed() < d {
+            while let Some(s) = self.rx.try_recv().unwrap() {
+                v.push(s);
+            }
+            self.rx.wait(Duration::from_millis(5)).unwrap();
+        }
+        v
+    }
+}
