@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use rotorlab::commands::{bench, freq, linearize, response, sim, trim};
+use rotorlab::commands::{bench, freq, linearize, response, rotor_map, sim, trim};
 
 #[derive(Parser)]
 #[command(
@@ -46,6 +46,9 @@ enum Command {
     Pilot(pilot_io::StationArgs),
     /// The visual bridge (the same program as the `visual-bridge` binary).
     Bridge(visual_bridge::BridgeArgs),
+    /// Build or inspect a rotor map (the blade-element rotor's surrogate).
+    #[command(subcommand)]
+    RotorMap(rotor_map::RotorMapCommand),
     /// Follow a flight over Zenoh and print it (a remote consumer).
     Watch(rotorlab::watch::WatchArgs),
 }
@@ -55,6 +58,30 @@ fn main() -> Result<()> {
         .command
         .unwrap_or_else(|| Command::Fly(DefaultFly::parse_from(["rotorlab"]).fly));
     match command {
+        Command::RotorMap(rotor_map::RotorMapCommand::Build(a)) => {
+            let r = rotor_map::build(&a)?;
+            eprintln!(
+                "built {} nodes in {:.1} s on {} threads: {} ({:.2} MB file, {:.2} MB in memory); load lag {:.4} s (Lock number {:.2})",
+                r.nodes,
+                r.seconds,
+                r.threads,
+                r.out,
+                r.file_bytes as f64 / 1e6,
+                r.memory_bytes as f64 / 1e6,
+                r.load_lag_s,
+                r.lock_number
+            );
+        }
+        Command::RotorMap(rotor_map::RotorMapCommand::Check(a)) => {
+            let r = rotorlab::commands::rotor_check::run(&a, &mut |s| eprintln!("{s}"))?;
+            print!("{}", r.table());
+            if !r.passed {
+                std::process::exit(1);
+            }
+        }
+        Command::RotorMap(rotor_map::RotorMapCommand::Info(a)) => {
+            println!("{}", rotor_map::info(&a)?);
+        }
         Command::Sim(a) => {
             let s = sim::run(&a)?;
             if let Some(t) = &s.trim {

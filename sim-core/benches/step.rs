@@ -36,6 +36,27 @@ fn bench_step(c: &mut Criterion) {
             }
         })
     });
+    let p = psh();
+    let v = sim_core::vec3::Vec3::new(190.0, 0.0, 5.0);
+    let w = sim_core::vec3::Vec3::new(0.01, 0.02, 0.0);
+    let wake = sim_core::airframe::RotorWake {
+        wake_skew: 1.4,
+        a1s: 0.02,
+        induced_velocity: 10.0,
+    };
+    c.bench_function("airframe_loads", |b| {
+        b.iter(|| {
+            black_box(sim_core::airframe::loads(
+                black_box(&p),
+                black_box(v),
+                w,
+                sim_core::vec3::Vec3::ZERO,
+                (0.002377, 1116.0),
+                0.1,
+                wake,
+            ))
+        })
+    });
     let m2 = Model::new(psh());
     c.bench_function("model_derivative", |b| {
         b.iter(|| black_box(m2.derivative(black_box(&u))))

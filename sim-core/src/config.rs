@@ -13,6 +13,7 @@ use crate::interference::InterferenceTables;
 use crate::params::{Drivetrain, EngineLimits, InitialCondition, Interference, Params, Physics};
 use crate::quantity::{Axis, Quantity, Reader};
 use crate::rotor::{BladeLayout, BladeMass, RotorParams};
+use crate::rotor_model::Rotor;
 use crate::section::SectionTables;
 use crate::stabilizer::SurfaceParams;
 use crate::table::{odli, Breakpoints, Table1, Table2};
@@ -794,6 +795,7 @@ fn build(f: &File, r: &Reader) -> Result<Params, ConfigError> {
         htail: surface(r, &f.horizontal_tail, cg, "horizontal_tail")?,
         vtail: surface(r, &f.vertical_tail, cg, "vertical_tail")?,
         rotor,
+        rotor_model: Rotor::BladeElement,
         fuselage,
         tail_rotor,
         inflow,

@@ -16,6 +16,7 @@ use crate::controls::{Stick, Swashplate};
 use crate::fuselage::AeroLoads;
 use crate::inflow::{InflowInputs, InflowModel};
 use crate::params::{Drivetrain, Params};
+use crate::rotor_model::Rotor;
 use crate::section::section_load;
 use crate::state::*;
 use crate::tail_rotor::TailRotorLoads;
@@ -35,7 +36,7 @@ pub enum BodyMode {
     Held,
 }
 
-const NC: usize = 7;
+pub(crate) const NC: usize = 7;
 
 /// Everything one evaluation computes, for output and checks.
 #[derive(Debug, Clone, Default)]
@@ -99,7 +100,7 @@ struct BladeEval {
 }
 
 #[inline]
-fn put3(a: &mut [[f64; NC]; NC], r: usize, c: usize, m: &Mat3) {
+pub(crate) fn put3(a: &mut [[f64; NC]; NC], r: usize, c: usize, m: &Mat3) {
     for i in 0..3 {
         a[r + i][c] += m.r[i].x;
         a[r + i][c + 1] += m.r[i].y;
@@ -113,7 +114,7 @@ fn outer(a: Vec3, b: Vec3) -> Mat3 {
 }
 
 #[inline]
-fn skew(c: Vec3) -> Mat3 {
+pub(crate) fn skew(c: Vec3) -> Mat3 {
     Mat3::from_rows(
         Vec3::new(0.0, -c.z, c.y),
         Vec3::new(c.z, 0.0, -c.x),
@@ -123,7 +124,7 @@ fn skew(c: Vec3) -> Mat3 {
 
 /// Solve `a x = b` for symmetric positive-definite `a` (leading n×n) in
 /// place by Cholesky. Returns false if `a` is not positive definite.
-fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) -> bool {
+pub(crate) fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j][j];
         for k in 0..j {
@@ -210,6 +211,9 @@ pub fn evaluate(
     mode: BodyMode,
     out: Option<&mut Outputs>,
 ) -> [f64; N_STATES] {
+    if let Rotor::Surrogate { surrogate, rigid } = &p.rotor_model {
+        return crate::surrogate::evaluate(p, st, pilot, mode, out, surrogate.as_ref(), rigid);
+    }
     let x = &st.x;
     let rot = &p.rotor;
     let nb = rot.blades;

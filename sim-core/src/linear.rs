@@ -62,6 +62,8 @@ pub enum LinearError {
     SingularEliminated,
     #[error("reduced model must be 0 (none), 6, 10, 11 or 15 degrees of freedom, not {0}")]
     Dof(usize),
+    #[error("a surrogate rotor has no blade states: only the 6-DOF (or the full, 0) model exists, not {0}")]
+    NoBladeStates(usize),
 }
 
 /// Quasi-static reduction: keep `keep`, set the derivatives of `elim` to
@@ -154,8 +156,33 @@ fn mbc(x: [f64; 4], psi: f64) -> [f64; 4] {
     o
 }
 
+/// How the state's blade slots map onto linear coordinates 10–25.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BladeSlots {
+    /// Flap and lag in multi-blade coordinates (blade-element rotor).
+    Multiblade,
+    /// Slot for slot: a surrogate rotor's lagged hub loads, which are
+    /// already in the non-rotating frame.
+    Direct,
+}
+
+impl BladeSlots {
+    pub fn of(p: &Params) -> BladeSlots {
+        if p.rotor_model.is_blade_element() {
+            BladeSlots::Multiblade
+        } else {
+            BladeSlots::Direct
+        }
+    }
+}
+
 /// Full state → linear coordinates.
 pub fn to_linear(s: &StateVector) -> [f64; 27] {
+    to_linear_with(s, BladeSlots::Multiblade)
+}
+
+/// Full state → linear coordinates, with the blade slots mapped by `slots`.
+pub fn to_linear_with(s: &StateVector, slots: BladeSlots) -> [f64; 27] {
     let mut o = [0.0; 27];
     let v = s.velocity_body();
     let w = s.rates_body();
@@ -165,6 +192,11 @@ pub fn to_linear(s: &StateVector) -> [f64; 27] {
     o[7] = theta;
     o[8] = psi;
     o[9] = -s.x[POS + 2];
+    o[INFLOW_IX] = s.x[INFLOW];
+    if slots == BladeSlots::Direct {
+        o[10..26].copy_from_slice(&s.x[BLADES..BLADES + 16]);
+        return o;
+    }
     let az = s.x[AZIMUTH];
     let om = s.x[ROTOR_SPEED];
     for (k, base) in [(0usize, 10usize), (1, 14)] {
@@ -179,17 +211,26 @@ pub fn to_linear(s: &StateVector) -> [f64; 27] {
         o[base + 10] = md[2] + om * m[1];
         o[base + 11] = md[3];
     }
-    o[INFLOW_IX] = s.x[INFLOW];
     o
 }
 
 /// Linear coordinates → full state, with everything else from `base`.
 pub fn to_full(base: &StateVector, x: &[f64]) -> StateVector {
+    to_full_with(base, x, BladeSlots::Multiblade)
+}
+
+/// Linear coordinates → full state, blade slots mapped by `slots`.
+pub fn to_full_with(base: &StateVector, x: &[f64], slots: BladeSlots) -> StateVector {
     let mut s = *base;
     s.set_vec3(VEL, Vec3::new(x[0], x[1], x[2]));
     s.set_vec3(RATE, Vec3::new(x[3], x[4], x[5]));
     s.set_quat(Quat::from_euler(x[6], x[7], x[8]));
     s.x[POS + 2] = -x[9];
+    s.x[INFLOW] = x[INFLOW_IX];
+    if slots == BladeSlots::Direct {
+        s.x[BLADES..BLADES + 16].copy_from_slice(&x[10..26]);
+        return s;
+    }
     let az = s.x[AZIMUTH];
     let om = s.x[ROTOR_SPEED];
     for (k, base_ix) in [(0usize, 10usize), (1, 14)] {
@@ -208,13 +249,21 @@ pub fn to_full(base: &StateVector, x: &[f64]) -> StateVector {
             s.x[blade(i, k + 2)] = d0 + (dc + om * xs) * cp + (ds - om * xc) * sp + dd * sgn;
         }
     }
-    s.x[INFLOW] = x[INFLOW_IX];
     s
 }
 
 /// Time derivative of the linear coordinates, from the full state and its
 /// derivative.
 pub fn linear_derivative(s: &StateVector, ds: &[f64; N_STATES]) -> [f64; 27] {
+    linear_derivative_with(s, ds, BladeSlots::Multiblade)
+}
+
+/// [`linear_derivative`] with the blade slots mapped by `slots`.
+pub fn linear_derivative_with(
+    s: &StateVector,
+    ds: &[f64; N_STATES],
+    slots: BladeSlots,
+) -> [f64; 27] {
     let mut o = [0.0; 27];
     o[..3].copy_from_slice(&ds[VEL..VEL + 3]);
     o[3..6].copy_from_slice(&ds[RATE..RATE + 3]);
@@ -225,6 +274,11 @@ pub fn linear_derivative(s: &StateVector, ds: &[f64; N_STATES]) -> [f64; 27] {
     o[7] = w.y * cf - w.z * sf;
     o[8] = (w.y * sf + w.z * cf) / theta.cos();
     o[9] = -ds[POS + 2];
+    o[INFLOW_IX] = ds[INFLOW];
+    if slots == BladeSlots::Direct {
+        o[10..26].copy_from_slice(&ds[BLADES..BLADES + 16]);
+        return o;
+    }
     let az = s.x[AZIMUTH];
     let om = s.x[ROTOR_SPEED];
     for (k, base) in [(0usize, 10usize), (1, 14)] {
@@ -243,7 +297,6 @@ pub fn linear_derivative(s: &StateVector, ds: &[f64; N_STATES]) -> [f64; 27] {
         o[base + 10] = mdd[2] + 2.0 * om * md[1] - om * om * m[2];
         o[base + 11] = mdd[3];
     }
-    o[INFLOW_IX] = ds[INFLOW];
     o
 }
 
@@ -254,6 +307,8 @@ pub struct LinearModel {
     pub b: DMatrix<f64>,
     /// Azimuth positions averaged.
     pub azimuths: usize,
+    /// What coordinates 10–25 are.
+    pub slots: BladeSlots,
 }
 
 fn steps() -> ([f64; 27], [f64; 4]) {
@@ -280,7 +335,8 @@ pub fn linearize(
     t: &TrimResult,
     azimuths: usize,
 ) -> Result<LinearModel, LinearError> {
-    if params.rotor.blades != 4 {
+    let slots = BladeSlots::of(params);
+    if slots == BladeSlots::Multiblade && params.rotor.blades != 4 {
         return Err(LinearError::Blades(params.rotor.blades));
     }
     let mut orbit = crate::trim::trimmed_model(params, t);
@@ -296,11 +352,11 @@ pub fn linearize(
     for k in 0..spr {
         if k * n_az / spr == taken {
             let base = *orbit.state();
-            let x0 = to_linear(&base);
+            let x0 = to_linear_with(&base, slots);
             let mut f = |x: &[f64], u: &[f64]| {
-                let s = to_full(&base, x);
+                let s = to_full_with(&base, x, slots);
                 let d = evaluate(&p, &s, &stick_of(u), BodyMode::Free, None);
-                linear_derivative(&s, &d).to_vec()
+                linear_derivative_with(&s, &d, slots).to_vec()
             };
             let (ak, bk) = jacobians(&mut f, &x0, &[0.0; 4], &dx, &du);
             a += ak;
@@ -317,6 +373,7 @@ pub fn linearize(
         a: a / n,
         b: b / n,
         azimuths: taken,
+        slots,
     })
 }
 
@@ -356,10 +413,26 @@ pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
     Ok((keep, elim))
 }
 
+/// States kept and eliminated with a surrogate rotor: its lagged loads
+/// and inflow are eliminated (6-DOF) or all kept (0); unused slots dropped.
+pub fn surrogate_reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
+    let rotor: Vec<usize> = (10..10 + crate::surrogate::N_LAGGED)
+        .chain([INFLOW_IX])
+        .collect();
+    match dof {
+        6 => Ok((BODY8.to_vec(), rotor)),
+        0 => Ok(((0..10).chain(rotor).collect(), Vec::new())),
+        d => Err(LinearError::NoBladeStates(d)),
+    }
+}
+
 impl LinearModel {
     /// The n-DOF quasi-statically reduced model and its state names.
     pub fn reduced(&self, dof: usize) -> Result<Reduced, LinearError> {
-        let (keep, elim) = reduction(dof)?;
+        let (keep, elim) = match self.slots {
+            BladeSlots::Multiblade => reduction(dof)?,
+            BladeSlots::Direct => surrogate_reduction(dof)?,
+        };
         let (a, b) = qs_reduce(&self.a, &self.b, &keep, &elim)?;
         Ok((a, b, keep.iter().map(|&i| FULL_STATES[i]).collect()))
     }

@@ -8,6 +8,7 @@ use crate::controls::Stick;
 use crate::dynamics::{evaluate, BodyMode, Outputs};
 use crate::error::{ConfigError, StepError};
 use crate::params::Params;
+use crate::rotor_model::Rotor;
 use crate::state::*;
 use crate::vec3::{Quat, Vec3};
 use std::path::Path;
@@ -231,7 +232,12 @@ fn check_envelope(p: &Params, s: &StateVector, env: &Envelope) -> Result<(), Ste
             env.max_rate
         ));
     }
-    for i in 0..p.rotor.blades {
+    let blades = if p.rotor_model.is_blade_element() {
+        p.rotor.blades
+    } else {
+        0 // the blade slots hold the surrogate's lagged loads
+    };
+    for i in 0..blades {
         for (k, what) in [(0, "flap"), (1, "lag")] {
             let a = s.x[blade(i, k)];
             if a.abs() > env.max_blade_angle {
@@ -266,8 +272,15 @@ pub fn initial_state(p: &Params) -> StateVector {
     s.set_vec3(VEL, c_eb.tmul_vec(v_e));
     s.x[ROTOR_SPEED] = p.rotor.nominal_speed;
     s.x[INFLOW] = ic.inflow;
-    for i in 0..p.rotor.blades {
-        s.x[blade(i, 0)] = ic.coning;
+    match &p.rotor_model {
+        Rotor::BladeElement => {
+            for i in 0..p.rotor.blades {
+                s.x[blade(i, 0)] = ic.coning;
+            }
+        }
+        Rotor::Surrogate { surrogate, .. } => {
+            crate::surrogate::settle(p, &mut s, &Stick::default(), surrogate.as_ref())
+        }
     }
     s
 }

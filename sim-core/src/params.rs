@@ -8,6 +8,7 @@ use crate::fuselage::FuselageParams;
 use crate::inflow::UniformMomentum;
 use crate::interference::InterferenceTables;
 use crate::rotor::RotorParams;
+use crate::rotor_model::Rotor;
 use crate::stabilizer::SurfaceParams;
 use crate::tail_rotor::TailRotorParams;
 use crate::vec3::{Mat3, Vec3};
@@ -105,6 +106,9 @@ pub struct Params {
     /// Fuselage inertia about the cg, body axes (slug·ft²).
     pub inertia: Mat3,
     pub rotor: RotorParams,
+    /// Which main rotor flies: the blade-element rotor described by
+    /// `rotor`, or a surrogate built from it.
+    pub rotor_model: Rotor,
     pub fuselage: FuselageParams,
     pub htail: SurfaceParams,
     pub vtail: SurfaceParams,

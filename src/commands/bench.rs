@@ -14,6 +14,8 @@ use std::time::Instant;
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
     /// Steps per rotor revolution (default: the config's).
@@ -48,7 +50,7 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
     if !(a.seconds.is_finite() && a.seconds > 0.0) {
         bail!("--seconds must be positive, got {}", a.seconds);
     }
-    let mut p = sim_core::config::load(&a.config)?;
+    let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     if let Some(n) = a.steps_per_rev {
         if n < 4 {
             bail!("--steps-per-rev must be at least 4, got {n}");

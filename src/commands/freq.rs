@@ -53,6 +53,8 @@ impl Output {
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct FreqArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
     #[arg(long, default_value_t = 115.0)]
@@ -88,7 +90,7 @@ pub fn compute(a: &FreqArgs) -> Result<FreqResult> {
     if !(a.sweep_s.is_finite() && (30.0..=3600.0).contains(&a.sweep_s)) {
         bail!("--sweep-s must be between 30 and 3600 s, got {}", a.sweep_s);
     }
-    let p = sim_core::config::load(&a.config)?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     let (t, lm) = trim_and_linearize(&p, a.speed, p.initial.altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;
     let axis = match a.input {

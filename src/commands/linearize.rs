@@ -13,6 +13,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct LinearizeArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
     /// Equivalent airspeed of the trim (kt).
@@ -106,7 +108,7 @@ pub fn trim_and_linearize(
 }
 
 pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
-    let p = sim_core::config::load(&a.config)?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
     let (t, lm) = trim_and_linearize(&p, a.speed, altitude, a.azimuths)?;
     let (ar, br, names) = lm.reduced(a.dof)?;

@@ -4,5 +4,8 @@ pub mod bench;
 pub mod freq;
 pub mod linearize;
 pub mod response;
+pub mod rotor;
+pub mod rotor_check;
+pub mod rotor_map;
 pub mod sim;
 pub mod trim;

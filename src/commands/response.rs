@@ -65,6 +65,8 @@ pub enum InputKind {
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct ResponseArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
     #[arg(long, default_value_t = 115.0)]
@@ -203,7 +205,7 @@ pub const COLUMNS: [&str; 9] = [
 ];
 
 pub fn simulate(a: &ResponseArgs) -> Result<Response> {
-    let p = sim_core::config::load(&a.config)?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
     let (t, lm) = trim_and_linearize(&p, a.speed, altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;

@@ -12,6 +12,8 @@ use std::path::PathBuf;
 /// Options of `rotorlab sim`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SimArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     /// Vehicle config.
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
@@ -171,7 +173,7 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration must be a positive number of seconds, got {duration}");
     }
-    let mut p = sim_core::config::load(&a.config)?;
+    let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     if let Some(n) = a.steps_per_rev {
         if !(4..=100_000).contains(&n) {
             bail!("--steps-per-rev must be between 4 and 100000, got {n}");

@@ -9,6 +9,8 @@ use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct TrimArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
     /// Equivalent airspeeds (kt): a list `0,60,115` or a range `a:b:step`.
@@ -222,6 +224,33 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
     }
 }
 
+/// Trim at each condition in turn, each from the last; stop at the first
+/// failure unless `keep_going`.
+pub fn sweep(
+    p: &Params,
+    conds: &[TrimCondition],
+    keep_going: bool,
+    progress: impl Fn(&TrimPoint),
+) -> Result<Vec<TrimPoint>> {
+    let opts = TrimOptions::default();
+    let mut prev: Option<TrimResult> = None;
+    let mut points = vec![];
+    for cond in conds {
+        let kt = cond.airspeed_kt;
+        let t = trim(p, cond, prev.as_ref(), &opts).with_context(|| format!("trim at {kt} kt"))?;
+        let pt = point(p, &t);
+        progress(&pt);
+        let ok = t.converged;
+        points.push(pt);
+        if ok {
+            prev = Some(t);
+        } else if !keep_going {
+            break;
+        }
+    }
+    Ok(points)
+}
+
 pub fn run(a: &TrimArgs, progress: impl Fn(&TrimPoint)) -> Result<TrimSweep> {
     let speeds = parse_speeds(&a.speeds)?;
     for (name, v) in [("--climb-fpm", a.climb_fpm), ("--track-deg", a.track_deg)] {
@@ -229,31 +258,19 @@ pub fn run(a: &TrimArgs, progress: impl Fn(&TrimPoint)) -> Result<TrimSweep> {
             bail!("{name} must be a finite number");
         }
     }
-    let p = sim_core::config::load(&a.config)?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
-    let opts = TrimOptions::default();
     let t0 = std::time::Instant::now();
-    let mut prev: Option<TrimResult> = None;
-    let mut points = vec![];
-    for kt in speeds {
-        let cond = TrimCondition {
+    let conds: Vec<TrimCondition> = speeds
+        .iter()
+        .map(|&kt| TrimCondition {
             airspeed_kt: kt,
             climb_fpm: a.climb_fpm,
             track_deg: a.track_deg,
             altitude_ft: altitude,
-        };
-        let t =
-            trim(&p, &cond, prev.as_ref(), &opts).with_context(|| format!("trim at {kt} kt"))?;
-        let pt = point(&p, &t);
-        progress(&pt);
-        let ok = t.converged;
-        points.push(pt);
-        if ok {
-            prev = Some(t);
-        } else if !a.keep_going {
-            break;
-        }
-    }
+        })
+        .collect();
+    let points = sweep(&p, &conds, a.keep_going, progress)?;
     let sweep = TrimSweep {
         config: a.config.display().to_string(),
         unknowns: UNKNOWNS,

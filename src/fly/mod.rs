@@ -18,6 +18,8 @@ use std::time::{Duration, Instant};
 /// Options of `rotorlab fly`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FlyArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     /// Vehicle config.
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
@@ -271,7 +273,7 @@ fn reap(c: &mut Child, grace: Duration) -> Option<ExitStatus> {
 
 pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     let pilot = Pilot::parse(&a.pilot)?;
-    let mut p = sim_core::config::load(&a.config)?;
+    let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     if let Some(n) = a.steps_per_rev {
         p.steps_per_rev = n;
     }
@@ -317,6 +319,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         a.pilot_timeout_ms.to_string(),
         format!("--spin-us={}", a.spin_us),
     ];
+    serve_args.extend(a.rotor.forward());
     if let Some(v) = a.speed {
         serve_args.extend(["--speed".into(), v.to_string()]);
     }

@@ -32,6 +32,8 @@ use std::time::Duration;
 /// Options of `rotorlab serve`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ServeArgs {
+    #[command(flatten)]
+    pub rotor: crate::commands::rotor::RotorArgs,
     /// Vehicle config.
     #[arg(long, default_value = "configs/psh.toml")]
     pub config: PathBuf,
@@ -293,7 +295,7 @@ fn validate(a: &ServeArgs) -> Result<()> {
 /// Run the model process until its duration, a quit command or a signal.
 pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     validate(a)?;
-    let mut p = sim_core::config::load(&a.config)?;
+    let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     if let Some(n) = a.steps_per_rev {
         if !(4..=100_000).contains(&n) {
             bail!("--steps-per-rev must be between 4 and 100000, got {n}");

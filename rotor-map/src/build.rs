@@ -1,0 +1,424 @@
+//! Building the map from rotorlab's own blade-element rotor.
+//!
+//! Each node is a periodic rotor solution with the hub held (the body does
+//! not move) at the node's airspeed, collective and cyclic, out of the
+//! hub-wind frame's x axis, the rotor governed and the inflow free to reach
+//! its momentum equilibrium. Blade weight is left out (the body carries
+//! it). From the previous node's periodic state the rotor settles for
+//! `SETTLE_REVS`, then `AVERAGE_REVS` are averaged and their N/rev
+//! harmonics taken. Sensitivities are central differences, each settled
+//! from the node's periodic state. Slices of constant μ are independent
+//! (each starts cold), so the map does not depend on how many threads
+//! built it.
+
+use crate::error::MapError;
+use crate::grid::{Axes, Resolution};
+use crate::layout::*;
+use crate::map::{Header, RotorMap};
+use sim_core::controls::AxisRig;
+use sim_core::state::{blade, StateVector, AZIMUTH, RATE, VEL};
+use sim_core::vec3::Vec3;
+use sim_core::{BodyMode, Drivetrain, Model, Params, Stick};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+pub const SETTLE_REVS: usize = 4;
+pub const AVERAGE_REVS: usize = 2;
+/// Revolutions from the cold start of each μ slice.
+pub const COLD_REVS: usize = 12;
+/// Revolutions settled and averaged for each sensitivity.
+pub const SENS_SETTLE_REVS: usize = 3;
+pub const SENS_AVERAGE_REVS: usize = 1;
+/// Central-difference steps: cyclic (rad), hub rates (rad/s).
+pub const DELTA_CYCLIC: f64 = 0.5 * std::f64::consts::PI / 180.0;
+pub const DELTA_RATE: f64 = 0.05;
+
+/// Which config a map comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigId {
+    pub file: String,
+    pub sha256: String,
+}
+
+/// One node's operating point in the hub-wind frame.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    mu: f64,
+    mu_z: f64,
+    collective: f64,
+    a1s: f64,
+    b1s: f64,
+    rates: Vec3,
+}
+
+/// The clamped blade-element rotor the map is built from.
+struct Rig {
+    params: Params,
+    tip_speed: f64,
+}
+
+impl Rig {
+    fn new(p: &Params) -> Result<Rig, MapError> {
+        if p.drivetrain != Drivetrain::Governed {
+            return Err(MapError::Unsupported(
+                "the map tabulates a governed rotor; this config's drivetrain is free-wheeling"
+                    .into(),
+            ));
+        }
+        if !p.rotor_model.is_blade_element() {
+            return Err(MapError::Unsupported(
+                "a map is built from the blade-element rotor, not from another map".into(),
+            ));
+        }
+        let mut params = p.clone();
+        params.physics.gravity = false;
+        params.physics.airframe_aero = false;
+        params.wind_ned = Vec3::ZERO;
+        // Unit rigging: the stick is the swashplate angle in radians, so
+        // any collective and cyclic on the axes can be set.
+        let unit = AxisRig {
+            bias: 0.0,
+            gain: 1.0,
+            lower: -10.0,
+            upper: 10.0,
+        };
+        params.rigging.col = unit;
+        params.rigging.lat = unit;
+        params.rigging.lon = unit;
+        Ok(Rig {
+            tip_speed: p.rotor.nominal_speed * p.rotor.radius,
+            params,
+        })
+    }
+
+    /// Place `m` at `pt`, keeping the rotor state of `from`.
+    fn place(&self, m: &mut Model, from: &StateVector, pt: &Point) {
+        let rot = &self.params.rotor;
+        let c_sb = &rot.shaft_from_body;
+        let r_hub = c_sb.mul_vec(rot.hub);
+        let v_hub = Vec3::new(pt.mu * self.tip_speed, 0.0, pt.mu_z * self.tip_speed);
+        // The hub, not the cg, moves at the node's velocity.
+        let v_cg = v_hub - pt.rates.cross(r_hub);
+        let mut s = *from;
+        s.set_vec3(VEL, c_sb.tmul_vec(v_cg));
+        s.set_vec3(RATE, c_sb.tmul_vec(pt.rates));
+        m.set_trim(Stick {
+            col: pt.collective,
+            lat: pt.a1s,
+            lon: pt.b1s,
+            ped: 0.0,
+        });
+        m.set_state(s);
+    }
+
+    /// Settle, then average: the NQ quantities and the N/rev cos and sin
+    /// coefficients of the six loads.
+    fn solve(
+        &self,
+        m: &mut Model,
+        from: &StateVector,
+        pt: &Point,
+        settle: usize,
+        average: usize,
+    ) -> Result<([f64; NQ], [f64; 2 * NLOADS]), String> {
+        self.place(m, from, pt);
+        let spr = self.params.steps_per_rev;
+        let u = Stick::default();
+        for rev in 0..settle {
+            if rev >= 1 && rev + 1 < settle.max(3) {
+                equilibrate_collective_lag(m);
+            }
+            for _ in 0..spr {
+                m.step(&u).map_err(|e| e.to_string())?;
+            }
+        }
+        let n = (average * spr) as f64;
+        let nb = self.params.rotor.blades as f64;
+        let c_sb = &self.params.rotor.shaft_from_body;
+        let (mut mean, mut harm) = ([0.0; NQ], [0.0; 2 * NLOADS]);
+        for _ in 0..average * spr {
+            m.step(&u).map_err(|e| e.to_string())?;
+            let o = m.outputs(&u);
+            let f = c_sb.mul_vec(o.hub_force);
+            let mm = c_sb.mul_vec(o.hub_moment);
+            let v = [
+                f.x,
+                f.y,
+                f.z,
+                mm.x,
+                mm.y,
+                mm.z,
+                o.rotor_thrust,
+                o.rotor_aero_torque,
+                o.shaft_torque,
+                o.tpp[0],
+                o.tpp[1],
+                o.tpp[2],
+                o.lambda_induced,
+            ];
+            let (sn, cn) = (nb * m.state().x[AZIMUTH]).sin_cos();
+            for k in 0..NQ {
+                mean[k] += v[k] / n;
+            }
+            for k in 0..NLOADS {
+                harm[k] += 2.0 * v[k] * cn / n;
+                harm[NLOADS + k] += 2.0 * v[k] * sn / n;
+            }
+        }
+        Ok((mean, harm))
+    }
+
+    /// All K values of one node, starting from `from`; returns the node's
+    /// periodic state for the next node.
+    fn node(
+        &self,
+        m: &mut Model,
+        from: &StateVector,
+        pt: &Point,
+        settle: usize,
+    ) -> Result<([f64; K], StateVector), String> {
+        let (mean, harm) = self.solve(m, from, pt, settle, AVERAGE_REVS)?;
+        let periodic = *m.state();
+        let mut out = [0.0; K];
+        out[..NQ].copy_from_slice(&mean);
+        out[NREV_COS..SENS].copy_from_slice(&harm);
+        for (j, delta) in [DELTA_CYCLIC, DELTA_RATE, DELTA_RATE, DELTA_RATE]
+            .iter()
+            .enumerate()
+        {
+            let shift = |sign: f64| {
+                let mut q = *pt;
+                match j {
+                    0 => q.a1s += sign * delta,
+                    1 => q.rates.x += sign * delta,
+                    2 => q.rates.y += sign * delta,
+                    _ => q.rates.z += sign * delta,
+                }
+                q
+            };
+            let (plus, _) = self.solve(
+                m,
+                &periodic,
+                &shift(1.0),
+                SENS_SETTLE_REVS,
+                SENS_AVERAGE_REVS,
+            )?;
+            let (minus, _) = self.solve(
+                m,
+                &periodic,
+                &shift(-1.0),
+                SENS_SETTLE_REVS,
+                SENS_AVERAGE_REVS,
+            )?;
+            for k in 0..NQ {
+                out[SENS + j * NQ + k] = (plus[k] - minus[k]) / (2.0 * delta);
+            }
+        }
+        Ok((out, periodic))
+    }
+}
+
+/// Put the collective lag mode (all blades lagging together) at its
+/// equilibrium. Its damping is light (a time constant of about four
+/// revolutions for PSH), so without this each node would carry a torque
+/// transient from the last. The mode's coordinate is the blades' mean lag
+/// ζ0; at one instant, with stiffness ω² = −∂ζ̈0/∂ζ0 and damping
+/// 2σ = −∂ζ̈0/∂ζ̇0 from the model itself, its equilibrium is
+/// ζ0 + (ζ̈0 + 2σ ζ̇0)/ω², where ζ̇0 → 0. The periodic lag motion (the
+/// rest of each blade's ζ) is left as it is.
+pub fn equilibrate_collective_lag(m: &mut Model) {
+    let nb = m.params().rotor.blades;
+    let u = Stick::default();
+    let mean_acc = |m: &Model| {
+        let d = m.derivative(&u);
+        (0..nb).map(|i| d[blade(i, 3)]).sum::<f64>() / nb as f64
+    };
+    let shifted = |m: &Model, k: usize, by: f64| {
+        let mut c = m.clone();
+        let mut s = *m.state();
+        for i in 0..nb {
+            s.x[blade(i, k)] += by;
+        }
+        c.set_state(s);
+        mean_acc(&c)
+    };
+    let s = *m.state();
+    let zd0 = (0..nb).map(|i| s.x[blade(i, 3)]).sum::<f64>() / nb as f64;
+    let (ez, ezd) = (1e-4, 1e-3);
+    let omega2 = -(shifted(m, 1, ez) - shifted(m, 1, -ez)) / (2.0 * ez);
+    let two_sigma = -(shifted(m, 3, ezd) - shifted(m, 3, -ezd)) / (2.0 * ezd);
+    if !(omega2 > 0.0) || !two_sigma.is_finite() {
+        return;
+    }
+    // A Newton step on a mode that is nearly linear; limited to 2° so that a
+    // stalled node's poor estimate cannot throw the blades off.
+    let limit = 2f64.to_radians();
+    let shift = ((mean_acc(m) + two_sigma * zd0) / omega2).clamp(-limit, limit);
+    let mut s = s;
+    for i in 0..nb {
+        s.x[blade(i, 1)] += shift;
+        s.x[blade(i, 3)] -= zd0;
+    }
+    m.set_state(s);
+}
+
+/// Lift-curve slope of the blade section (per rad), from the airfoil
+/// tables at low Mach and small angle.
+fn lift_slope(p: &Params, rho: f64, sound_speed: f64) -> f64 {
+    let rot = &p.rotor;
+    let v = 0.3 * sound_speed;
+    let load = |theta: f64| {
+        sim_core::section::section_load(
+            &rot.airfoil,
+            v,
+            0.0,
+            theta,
+            rot.chord,
+            rho,
+            sound_speed,
+            1.0,
+        )
+        .fz
+    };
+    let d = 2f64.to_radians();
+    ((load(d) - load(-d)) / (2.0 * d)).abs() / (0.5 * rho * v * v * rot.chord)
+}
+
+/// Build a map of `p`'s blade-element rotor at the config's initial
+/// altitude on `threads` threads, calling `progress(done, total)` after
+/// each node.
+pub fn build(
+    p: &Params,
+    config: &ConfigId,
+    resolution: &Resolution,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RotorMap, MapError> {
+    let rig = Rig::new(p)?;
+    let axes = Axes::for_vehicle(p, resolution);
+    let total = resolution.nodes();
+    let per_slice = total / resolution.mu;
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let slices: Mutex<Vec<Option<Vec<f64>>>> = Mutex::new(vec![None; resolution.mu]);
+    let failure: Mutex<Option<MapError>> = Mutex::new(None);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= resolution.mu || failure.lock().map(|f| f.is_some()).unwrap_or(true) {
+                    return;
+                }
+                match slice(&rig, &axes, i, &done, total, progress) {
+                    Ok(v) => {
+                        if let Ok(mut s) = slices.lock() {
+                            s[i] = Some(v);
+                        }
+                    }
+                    Err(e) => {
+                        if let Ok(mut f) = failure.lock() {
+                            f.get_or_insert(e);
+                        }
+                        return;
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let mut data = Vec::with_capacity(total * K);
+    for (i, s) in slices
+        .into_inner()
+        .map_err(|_| MapError::Unsupported("a build thread panicked".into()))?
+        .into_iter()
+        .enumerate()
+    {
+        let s = s.ok_or_else(|| MapError::Unsupported(format!("slice {i} was not built")))?;
+        debug_assert_eq!(s.len(), per_slice * K);
+        data.extend_from_slice(&s);
+    }
+    let rot = &p.rotor;
+    let air = sim_core::atmosphere::standard(p.initial.altitude);
+    let a = lift_slope(p, air.rho, air.sound_speed);
+    let span = rot.radius - rot.hinge_offset;
+    let lock = air.rho * a * rot.chord * span.powi(4) / rot.mass.s2;
+    let header = Header {
+        config_file: config.file.clone(),
+        config_sha256: config.sha256.clone(),
+        vehicle: p.name.clone(),
+        rotorlab_version: env!("CARGO_PKG_VERSION").to_string(),
+        altitude_ft: p.initial.altitude,
+        rho_slug_ft3: air.rho,
+        rotor_speed_rad_s: rot.nominal_speed,
+        tip_speed_ft_s: rig.tip_speed,
+        blades: rot.blades,
+        lock_number: lock,
+        load_lag_s: 16.0 / (lock * rot.nominal_speed),
+        settle_revs: SETTLE_REVS,
+        average_revs: AVERAGE_REVS,
+        axes,
+        values: names(),
+    };
+    Ok(RotorMap::new(header, data))
+}
+
+/// One slice of constant μ, walked so that each node starts from a
+/// neighbour: μz outermost, then collective and cyclic back and forth.
+fn slice(
+    rig: &Rig,
+    axes: &Axes,
+    i: usize,
+    done: &AtomicUsize,
+    total: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<f64>, MapError> {
+    let r = axes.resolution();
+    let mut m = Model::new(rig.params.clone());
+    m.set_body_mode(BodyMode::Clamped);
+    let mut from = *m.state();
+    let mut settle = COLD_REVS;
+    let mut out = vec![0.0; r.mu_z * r.collective * r.cyclic * K];
+    for j in 0..r.mu_z {
+        for kk in 0..r.collective {
+            let k = if j % 2 == 0 {
+                kk
+            } else {
+                r.collective - 1 - kk
+            };
+            for ll in 0..r.cyclic {
+                let l = if (j * r.collective + kk) % 2 == 0 {
+                    ll
+                } else {
+                    r.cyclic - 1 - ll
+                };
+                let pt = Point {
+                    mu: axes.mu[i],
+                    mu_z: axes.mu_z[j],
+                    collective: axes.collective[k],
+                    a1s: 0.0,
+                    b1s: axes.cyclic[l],
+                    rates: Vec3::ZERO,
+                };
+                let n = axes.index(i, j, k, l);
+                let (v, periodic) = rig.node(&mut m, &from, &pt, settle).map_err(|reason| {
+                    MapError::BuildDiverged {
+                        node: n,
+                        mu: pt.mu,
+                        mu_z: pt.mu_z,
+                        collective_deg: pt.collective.to_degrees(),
+                        cyclic_deg: pt.b1s.to_degrees(),
+                        reason,
+                    }
+                })?;
+                let local = n - axes.index(i, 0, 0, 0);
+                out[local * K..(local + 1) * K].copy_from_slice(&v);
+                from = periodic;
+                settle = SETTLE_REVS;
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,195 @@
+//! Which main rotor a model flies with: the blade-element rotor, or a
+//! surrogate of it that answers with hub loads (the thesis's "rotor map").
+//!
+//! The blade-element rotor is part of the multibody equations
+//! ([`crate::dynamics`]). A surrogate cannot stand in for it term by term;
+//! it stands in for the rotor as the body sees it: the azimuth-averaged hub
+//! force and moment of the periodic rotor response, the shaft torque, the
+//! tip-path plane and the induced inflow, for the hub's motion through the
+//! air and the swashplate. [`crate::surrogate`] flies a body on it.
+//! Implementations (the `rotor-map` crate) only implement
+//! [`RotorSurrogate`]; everything else in sim-core takes a [`Rotor`].
+
+use crate::params::Params;
+use crate::vec3::Vec3;
+use std::sync::Arc;
+
+/// What the body tells a surrogate rotor, in shaft axes (x aft toward
+/// blade 1 at ψ = 0, y right, z up the shaft).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HubQuery {
+    /// Velocity of the hub relative to the air (ft/s).
+    pub hub_air_velocity: Vec3,
+    /// Body angular rates (rad/s).
+    pub rates: Vec3,
+    /// Collective θ0 and cyclic A1s, B1s at the swashplate (rad), as in
+    /// [`crate::controls::Swashplate`]: pitch = θ0 − A1s cos(ψ+φ) − B1s sin(ψ+φ).
+    pub collective: f64,
+    pub a1s: f64,
+    pub b1s: f64,
+    /// Blade-1 azimuth (rad), for the N/rev loads.
+    pub azimuth: f64,
+}
+
+/// A surrogate's answer, in shaft axes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HubLoads {
+    /// Force of all blades on the hub (lb) and moment about the hub centre
+    /// (ft·lb): aerodynamic plus the blades' inertia in their periodic
+    /// response, excluding their weight and their rigid-body acceleration
+    /// with the hub (the body carries those, see `docs/ROTOR_MAP.md`).
+    /// Azimuth-averaged.
+    pub force: Vec3,
+    pub moment: Vec3,
+    /// The N/rev part of the same loads at the query's azimuth.
+    pub force_nrev: Vec3,
+    pub moment_nrev: Vec3,
+    /// Aerodynamic thrust along the shaft (lb) and torque opposing rotation
+    /// (ft·lb); torque the drive delivers (ft·lb).
+    pub thrust: f64,
+    pub aero_torque: f64,
+    pub shaft_torque: f64,
+    /// Tip-path plane a0, a1s, b1s (rad), as [`crate::Outputs::tpp`].
+    pub tpp: [f64; 3],
+    /// Induced inflow ratio λ_i at its momentum equilibrium.
+    pub induced_inflow: f64,
+}
+
+/// A rotor that answers with hub loads instead of blade states.
+pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
+    /// One line for people: what it is and where it came from.
+    fn describe(&self) -> String;
+    /// Quasi-static hub loads for the query.
+    fn loads(&self, q: &HubQuery) -> HubLoads;
+    /// Time constant (s) with which the hub loads follow their quasi-static
+    /// value: the blades' flap response, 16/(γΩ).
+    fn load_lag(&self) -> f64;
+}
+
+/// The blades as the body feels them when it accelerates: their mass and
+/// first moment about the cg (for their weight, at the hub) and their
+/// apparent mass matrix. A blade on flap and lag hinges follows a sudden
+/// hub acceleration only through its hinges, so its contribution to the
+/// body's 6×6 mass matrix is its rigid one less what each hinge frees: the
+/// Schur complement K K^T / S2 of each hinge's coupling column K (the same
+/// elimination [`crate::dynamics`] does every step), taken at zero flap and
+/// lag. For a uniform blade that transmits a quarter of its mass to a
+/// vertical hub acceleration at once; the rest (rigid less apparent) arrives
+/// through the flap response, with the surrogate's lagged loads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidRotor {
+    pub mass: f64,
+    /// Mass times the rotor's centre of mass (the hub) from the cg.
+    pub first_moment: Vec3,
+    /// Apparent mass matrix over (V, ω), shaft axes, about the cg.
+    pub mass_matrix: [[f64; 6]; 6],
+    /// The blades' mass matrix held rigid at zero flap and lag.
+    pub rigid_mass_matrix: [[f64; 6]; 6],
+}
+
+impl RigidRotor {
+    /// Summed over the azimuths of all blades (axisymmetric for N ≥ 3).
+    pub fn of(p: &Params) -> RigidRotor {
+        let rot = &p.rotor;
+        let m = rot.mass;
+        let r_hub = rot.shaft_from_body.mul_vec(rot.hub);
+        let mut mass = 0.0;
+        let mut first = Vec3::ZERO;
+        let mut a = [[0.0; 6]; 6];
+        let mut rigid = [[0.0; 6]; 6];
+        for i in 0..rot.blades {
+            let psi = std::f64::consts::TAU * i as f64 / rot.blades as f64;
+            let e_hat = Vec3::new(psi.cos(), psi.sin(), 0.0);
+            let h = r_hub + e_hat * rot.hinge_offset;
+            mass += m.mass;
+            first += h * m.mass + e_hat * m.s1;
+            let before = a;
+            // Rigid: ∫ dm over r = h + s ê of the partial velocities
+            // (I, −[r]×) against themselves.
+            let c1 = h * m.mass + e_hat * m.s1;
+            let (ha, ea) = (h.to_array(), e_hat.to_array());
+            let diag = m.mass * h.dot(h) + 2.0 * m.s1 * h.dot(e_hat) + m.s2;
+            let sk = [[0.0, -c1.z, c1.y], [c1.z, 0.0, -c1.x], [-c1.y, c1.x, 0.0]];
+            for r in 0..3 {
+                a[r][r] += m.mass;
+                for c in 0..3 {
+                    a[r][3 + c] -= sk[r][c];
+                    a[3 + c][r] -= sk[r][c];
+                    let rr = m.mass * ha[r] * ha[c]
+                        + m.s1 * (ha[r] * ea[c] + ea[r] * ha[c])
+                        + m.s2 * ea[r] * ea[c];
+                    a[3 + r][3 + c] += if r == c { diag } else { 0.0 } - rr;
+                }
+            }
+            for r in 0..6 {
+                for c in 0..6 {
+                    rigid[r][c] += a[r][c] - before[r][c];
+                }
+            }
+            // What the flap (about ê×ẑ, moving along ẑ) and lag (moving
+            // along ẑ×ê) hinges free.
+            for d in [Vec3::Z, Vec3::Z.cross(e_hat)] {
+                let w = h.cross(d) * m.s1 + e_hat.cross(d) * m.s2;
+                let k = [d.x * m.s1, d.y * m.s1, d.z * m.s1, w.x, w.y, w.z];
+                for r in 0..6 {
+                    for c in 0..6 {
+                        a[r][c] -= k[r] * k[c] / m.s2;
+                    }
+                }
+            }
+        }
+        RigidRotor {
+            mass,
+            first_moment: first,
+            mass_matrix: a,
+            rigid_mass_matrix: rigid,
+        }
+    }
+}
+
+/// The main rotor a model flies with.
+#[derive(Debug, Clone, Default)]
+pub enum Rotor {
+    /// Rigid blades on flap and lag hinges, strip aerodynamics: the
+    /// reference model.
+    #[default]
+    BladeElement,
+    /// A surrogate answering with hub loads, and the blades as a rigid body.
+    Surrogate {
+        surrogate: Arc<dyn RotorSurrogate>,
+        rigid: RigidRotor,
+    },
+}
+
+impl Rotor {
+    /// A surrogate rotor for the vehicle `p`.
+    pub fn surrogate(p: &Params, surrogate: Arc<dyn RotorSurrogate>) -> Rotor {
+        Rotor::Surrogate {
+            surrogate,
+            rigid: RigidRotor::of(p),
+        }
+    }
+    pub fn is_blade_element(&self) -> bool {
+        matches!(self, Rotor::BladeElement)
+    }
+    /// One line for people.
+    pub fn describe(&self) -> String {
+        match self {
+            Rotor::BladeElement => "blade-element rotor".to_string(),
+            Rotor::Surrogate { surrogate, .. } => surrogate.describe(),
+        }
+    }
+}
+
+impl PartialEq for Rotor {
+    /// Two surrogates are equal when they are the same object.
+    fn eq(&self, other: &Rotor) -> bool {
+        match (self, other) {
+            (Rotor::BladeElement, Rotor::BladeElement) => true,
+            (Rotor::Surrogate { surrogate: a, .. }, Rotor::Surrogate { surrogate: b, .. }) => {
+                Arc::ptr_eq(a, b)
+            }
+            _ => false,
+        }
+    }
+}

@@ -1,0 +1,273 @@
+//! Equations of motion of a body flying on a surrogate rotor
+//! ([`crate::rotor_model::RotorSurrogate`]; derivation in docs/ROTOR_MAP.md).
+//!
+//! The blades join the fuselage's 6×6 mass matrix with their apparent mass
+//! ([`RigidRotor`]: rigid, less what the flap and lag hinges free), and
+//! their weight acts at the hub. The surrogate supplies everything else the blades do to the
+//! hub (aerodynamics, flapping, the velocity-product and gyroscopic terms of
+//! their periodic motion) as loads. Those loads reach the hub through the
+//! flap response, so they follow their quasi-static value with a
+//! first-order lag of the surrogate's time constant: the blade slots of the
+//! state hold the lagged loads, and the first inflow slot the lagged λ_i.
+
+use crate::airframe::{self, AirframeLoads, RotorWake};
+use crate::atmosphere;
+use crate::controls::Stick;
+use crate::dynamics::{put3, solve_spd, BodyMode, Outputs, NC};
+use crate::params::Params;
+use crate::rotor_model::{HubQuery, RigidRotor, RotorSurrogate};
+use crate::state::*;
+use crate::vec3::Vec3;
+
+/// First state slot of the lagged hub loads (the blade slots, unused here).
+pub const LAGGED: usize = BLADES;
+/// Lagged values: force (3), moment (3), thrust, aerodynamic torque, shaft
+/// torque, tip-path plane (3).
+pub const N_LAGGED: usize = 12;
+const F: usize = 0;
+const M: usize = 3;
+const THRUST: usize = 6;
+const AERO_TORQUE: usize = 7;
+const SHAFT_TORQUE: usize = 8;
+const TPP: usize = 9;
+
+/// The lagged quantities' quasi-static targets, in state order.
+fn targets(l: &crate::rotor_model::HubLoads) -> [f64; N_LAGGED] {
+    [
+        l.force.x,
+        l.force.y,
+        l.force.z,
+        l.moment.x,
+        l.moment.y,
+        l.moment.z,
+        l.thrust,
+        l.aero_torque,
+        l.shaft_torque,
+        l.tpp[0],
+        l.tpp[1],
+        l.tpp[2],
+    ]
+}
+
+/// The query a state and swashplate put to the surrogate.
+fn query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
+    let rot = &p.rotor;
+    let c_eb = st.quat().earth_from_body();
+    let c_sb = &rot.shaft_from_body;
+    let wind_s = c_sb.mul_vec(c_eb.tmul_vec(p.wind_ned));
+    let v_s = c_sb.mul_vec(st.vec3(VEL));
+    let w_s = c_sb.mul_vec(st.vec3(RATE));
+    let r_hub = c_sb.mul_vec(rot.hub);
+    let swash = p.rigging.apply(p.rigging.clamp(p.trim + *pilot));
+    HubQuery {
+        hub_air_velocity: v_s + w_s.cross(r_hub) - wind_s,
+        rates: w_s,
+        collective: swash.collective,
+        a1s: swash.a1s,
+        b1s: swash.b1s,
+        azimuth: st.x[AZIMUTH],
+    }
+}
+
+/// Put the lagged loads and inflow of `st` at their quasi-static values for
+/// pilot input `pilot` (a start with the rotor already settled).
+pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurrogate) {
+    let qs = s.loads(&query(p, st, pilot));
+    st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs));
+    st.x[INFLOW] = qs.induced_inflow;
+    for k in 1..crate::inflow::MAX_INFLOW_STATES {
+        st.x[INFLOW + k] = 0.0;
+    }
+    for k in LAGGED + N_LAGGED..N_STATES {
+        st.x[k] = 0.0;
+    }
+}
+
+/// Time derivative of the state with a surrogate rotor (see
+/// [`crate::dynamics::evaluate`] for the blade-element one).
+pub fn evaluate(
+    p: &Params,
+    st: &StateVector,
+    pilot: &Stick,
+    mode: BodyMode,
+    out: Option<&mut Outputs>,
+    s: &dyn RotorSurrogate,
+    rigid: &RigidRotor,
+) -> [f64; N_STATES] {
+    let x = &st.x;
+    let rot = &p.rotor;
+    let q = st.quat();
+    let c_eb = q.earth_from_body();
+    let v_b = st.vec3(VEL);
+    let w_b = st.vec3(RATE);
+    let altitude = -x[POS + 2];
+    let air = atmosphere::standard(altitude);
+    let wind_b = c_eb.tmul_vec(p.wind_ned);
+    let g_b = if p.physics.gravity {
+        c_eb.tmul_vec(Vec3::Z * p.gravity)
+    } else {
+        Vec3::ZERO
+    };
+    let stick = p.rigging.clamp(p.trim + *pilot);
+    let swash = p.rigging.apply(stick);
+    let omega = x[ROTOR_SPEED];
+    let tip_speed = omega * rot.radius;
+    let c_sb = &rot.shaft_from_body;
+    let v_s = c_sb.mul_vec(v_b);
+    let w_s = c_sb.mul_vec(w_b);
+    let g_s = c_sb.mul_vec(g_b);
+    let r_hub = c_sb.mul_vec(rot.hub);
+
+    // The rotor: quasi-static loads, and the lag toward them.
+    let qy = query(p, st, pilot);
+    let qs = s.loads(&qy);
+    let tau = s.load_lag();
+    let lagged: [f64; N_LAGGED] = std::array::from_fn(|k| x[LAGGED + k]);
+    let target = targets(&qs);
+    let lam_i = x[INFLOW];
+    let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + qs.force_nrev;
+    let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + qs.moment_nrev;
+    let tpp = [lagged[TPP], lagged[TPP + 1], lagged[TPP + 2]];
+    let v_air = qy.hub_air_velocity;
+    let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
+    let mu_z = v_air.z / tip_speed;
+    let wake_skew = mu.atan2(mu_z + lam_i);
+
+    let af = if p.physics.airframe_aero {
+        let wake = RotorWake {
+            wake_skew,
+            a1s: tpp[1],
+            induced_velocity: lam_i * tip_speed,
+        };
+        airframe::loads(
+            p,
+            v_b,
+            w_b,
+            wind_b,
+            (air.rho, air.sound_speed),
+            swash.tail_rotor,
+            wake,
+        )
+    } else {
+        AirframeLoads::default()
+    };
+
+    // Fuselage plus rigid rotor about the cg (shaft axes). The rotor's
+    // velocity-product terms are in the surrogate's loads.
+    let i_f = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
+    let mass = p.fuselage_mass + rigid.mass;
+    let mut a = [[0.0; NC]; NC];
+    for r in 0..6 {
+        a[r][..6].copy_from_slice(&rigid.mass_matrix[r]);
+    }
+    for k in 0..3 {
+        a[k][k] += p.fuselage_mass;
+    }
+    put3(&mut a, 3, 3, &i_f);
+    let f_af = c_sb.mul_vec(af.force);
+    let m_af = c_sb.mul_vec(af.moment);
+    let fv = g_s * mass + f_af + hub_f - w_s.cross(v_s) * p.fuselage_mass;
+    let fw = m_af + hub_m + r_hub.cross(hub_f) + rigid.first_moment.cross(g_s)
+        - w_s.cross(i_f.mul_vec(w_s));
+    let mut rc = [0.0; NC];
+    rc[..3].copy_from_slice(&fv.to_array());
+    rc[3..6].copy_from_slice(&fw.to_array());
+    let core = if mode == BodyMode::Clamped {
+        [0.0; NC]
+    } else if solve_spd(&mut a, &mut rc, 6) {
+        rc
+    } else {
+        [f64::NAN; NC]
+    };
+    // The blade inertia the hinges held back reaches the hub through the
+    // flap response: it joins the lagged loads' target.
+    let mut target = target;
+    let mut extra = [0.0; 6];
+    for r in 0..6 {
+        for c in 0..6 {
+            extra[r] -= (rigid.rigid_mass_matrix[r][c] - rigid.mass_matrix[r][c]) * core[c];
+        }
+    }
+    let f_extra = Vec3::new(extra[0], extra[1], extra[2]);
+    let m_extra = Vec3::new(extra[3], extra[4], extra[5]) - r_hub.cross(f_extra);
+    for k in 0..3 {
+        target[F + k] += f_extra.to_array()[k];
+        target[M + k] += m_extra.to_array()[k];
+    }
+    let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
+    let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
+
+    let mut dx = [0.0; N_STATES];
+    if mode == BodyMode::Free {
+        let pos_dot = c_eb.mul_vec(v_b);
+        let qd = q.derivative(w_b);
+        dx[POS..POS + 3].copy_from_slice(&pos_dot.to_array());
+        dx[VEL..VEL + 3].copy_from_slice(&vdot_b.to_array());
+        dx[RATE..RATE + 3].copy_from_slice(&wdot_b.to_array());
+        dx[QUAT..QUAT + 4].copy_from_slice(&[qd.w, qd.x, qd.y, qd.z]);
+    }
+    dx[AZIMUTH] = omega;
+    for k in 0..N_LAGGED {
+        dx[LAGGED + k] = (target[k] - lagged[k]) / tau;
+    }
+    dx[INFLOW] = (qs.induced_inflow - lam_i) / tau;
+    let (f0, f1) = p
+        .yaw_filter
+        .derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
+    dx[YAW_FILTER] = f0;
+    dx[YAW_FILTER + 1] = f1;
+
+    if let Some(o) = out {
+        let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
+        let (tips, azimuths) = tips_from_tpp(p, x[AZIMUTH], &tpp);
+        *o = Outputs {
+            stick,
+            swashplate: swash,
+            rho: air.rho,
+            sound_speed: air.sound_speed,
+            body_accel: vdot_b,
+            body_ang_accel: wdot_b,
+            fuselage: af.fuselage,
+            htail: af.htail,
+            vtail: af.vtail,
+            tail_rotor: af.tail_rotor,
+            hub_force: c_sb.tmul_vec(hub_f),
+            hub_moment: c_sb.tmul_vec(hub_m),
+            rotor_thrust: lagged[THRUST],
+            rotor_aero_torque: lagged[AERO_TORQUE],
+            shaft_torque: lagged[SHAFT_TORQUE],
+            shaft_power: lagged[SHAFT_TORQUE] * omega,
+            ct: lagged[THRUST] / norm,
+            mu,
+            mu_z,
+            lambda_induced: lam_i,
+            lambda_total: lam_i + mu_z,
+            wake_skew,
+            tpp,
+            tips,
+            blade_azimuth: azimuths,
+        };
+    }
+    dx
+}
+
+/// Blade tips (body axes, from the cg) on the tip-path plane: blade i at
+/// azimuth ψ_i flaps by η = a0 − a1s cos ψ_i − b1s sin ψ_i, the inverse of
+/// the tip-path-plane fit in [`crate::dynamics`].
+fn tips_from_tpp(p: &Params, psi: f64, tpp: &[f64; 3]) -> ([Vec3; MAX_BLADES], [f64; MAX_BLADES]) {
+    let rot = &p.rotor;
+    let c_sb = &rot.shaft_from_body;
+    let r_hub = c_sb.mul_vec(rot.hub);
+    let mut tips = [Vec3::ZERO; MAX_BLADES];
+    let mut az = [0.0; MAX_BLADES];
+    for i in 0..rot.blades {
+        let psi_i = psi + std::f64::consts::TAU * i as f64 / rot.blades as f64;
+        let (sp, cp) = psi_i.sin_cos();
+        let eta = tpp[0] - tpp[1] * cp - tpp[2] * sp;
+        let (se, ce) = eta.sin_cos();
+        let tip = Vec3::new(cp * ce, sp * ce, se) * rot.radius;
+        tips[i] = c_sb.tmul_vec(r_hub + tip);
+        az[i] = psi_i;
+    }
+    (tips, az)
+}

@@ -1,0 +1,56 @@
+//! `--rotor blade-element|map FILE`: which main rotor a command flies, and
+//! the one place a command loads its vehicle.
+
+use anyhow::{bail, Context, Result};
+use sim_core::Params;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct RotorArgs {
+    /// Main rotor: `blade-element` (the reference), or `map FILE` (a rotor
+    /// map built by `rotorlab rotor-map build` from the same config).
+    #[arg(long, num_args = 1..=2, value_names = ["KIND", "FILE"])]
+    pub rotor: Vec<String>,
+}
+
+/// The rotor a command line asked for.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum RotorChoice {
+    BladeElement,
+    Map(PathBuf),
+}
+
+impl RotorArgs {
+    pub fn choice(&self) -> Result<RotorChoice> {
+        match self.rotor.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+            [] | ["blade-element"] => Ok(RotorChoice::BladeElement),
+            ["map", file] => Ok(RotorChoice::Map(PathBuf::from(file))),
+            ["map"] => bail!("--rotor map needs the map file: --rotor map psh.rmap"),
+            ["blade-element", extra] => {
+                bail!("--rotor blade-element takes no file (got `{extra}`)")
+            }
+            [kind, ..] => bail!("--rotor must be `blade-element` or `map FILE`, not `{kind}`"),
+        }
+    }
+
+    /// The same option for a child process's command line.
+    pub fn forward(&self) -> Vec<String> {
+        if self.rotor.is_empty() {
+            Vec::new()
+        } else {
+            std::iter::once("--rotor".to_string())
+                .chain(self.rotor.iter().cloned())
+                .collect()
+        }
+    }
+}
+
+/// Load the vehicle at `config` with the chosen main rotor.
+pub fn vehicle(config: &Path, rotor: &RotorArgs) -> Result<Params> {
+    let mut p = sim_core::config::load(config)?;
+    if let RotorChoice::Map(file) = rotor.choice()? {
+        rotor_map::install(&mut p, &file, config)
+            .with_context(|| format!("cannot fly the rotor map {}", file.display()))?;
+    }
+    Ok(p)
+}

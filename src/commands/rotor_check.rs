@@ -1,0 +1,284 @@
+//! `rotorlab rotor-map check`: judge a rotor map against the blade-element
+//! rotor it was built from, by the FAA Part 60 bands
+//! (`../shared/standards/sim-qualification-tolerances.md`, Table C2A):
+//! a level-flight trim sweep and the four standard responses.
+
+use crate::commands::response::{self, ResponseArgs};
+use crate::commands::rotor::RotorArgs;
+use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
+use anyhow::{bail, Result};
+use clap::Parser;
+use serde::Serialize;
+use sim_core::trim::TrimCondition;
+use std::path::PathBuf;
+
+/// Level-flight trim bands: pitch (deg), each control (% of travel),
+/// torque (% of the reference's).
+pub const TRIM_PITCH_DEG: f64 = 1.5;
+pub const TRIM_CONTROL_PCT: f64 = 5.0;
+pub const TRIM_TORQUE_PCT: f64 = 3.0;
+/// Short-term response bands: pitch attitude (deg), pitch rate (deg/s),
+/// normal acceleration (g); roll and yaw rate (deg/s, or 10 % of the
+/// reference's peak when that is larger).
+pub const PITCH_DEG: f64 = 1.5;
+pub const PITCH_RATE_DPS: f64 = 2.0;
+pub const NZ_G: f64 = 0.1;
+pub const ROLL_RATE_DPS: f64 = 3.0;
+pub const YAW_RATE_DPS: f64 = 2.0;
+pub const RATE_FRACTION: f64 = 0.10;
+
+/// The four standard responses (thesis Figures 16–19).
+pub const RESPONSES: [&str; 4] = ["long-impulse", "lat-step", "lat-impulse", "pedal-doublet"];
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct CheckArgs {
+    /// The map to judge.
+    pub map: PathBuf,
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// Trim speeds (kt): a list or `a:b:step`.
+    #[arg(long, default_value = "0:120:10")]
+    pub speeds: String,
+    /// Airspeed of the standard responses (kt).
+    #[arg(long, default_value_t = 115.0)]
+    pub response_speed: f64,
+    /// Length of each response compared (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub seconds: f64,
+    /// Also write the report here (JSON).
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TrimAgreement {
+    pub airspeed_kt: f64,
+    pub pitch_diff_deg: f64,
+    /// lat, lon, col, ped (% of travel).
+    pub control_diff_pct: [f64; 4],
+    pub torque_diff_pct: f64,
+    pub pass: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Band {
+    pub quantity: &'static str,
+    /// Largest |map − blade-element| over the window, and when.
+    pub worst: f64,
+    pub at_s: f64,
+    pub band: f64,
+    pub pass: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ResponseAgreement {
+    pub input: &'static str,
+    pub bands: Vec<Band>,
+    pub pass: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckReport {
+    pub map: String,
+    pub trim: Vec<TrimAgreement>,
+    pub responses: Vec<ResponseAgreement>,
+    pub passed: bool,
+}
+
+fn trims(a: &CheckArgs, rotor: &RotorArgs) -> Result<Vec<TrimPoint>> {
+    let p = crate::commands::rotor::vehicle(&a.config, rotor)?;
+    let conds: Vec<TrimCondition> = parse_speeds(&a.speeds)?
+        .into_iter()
+        .map(|kt| TrimCondition::level(kt, p.initial.altitude))
+        .collect();
+    let pts = sweep(&p, &conds, false, |_| {})?;
+    if let Some(bad) = pts.iter().find(|t| !t.converged) {
+        bail!(
+            "{}: trim failed at {} kt: {}",
+            rotor_name(rotor),
+            bad.airspeed_kt,
+            bad.message.clone().unwrap_or_default()
+        );
+    }
+    Ok(pts)
+}
+
+fn rotor_name(r: &RotorArgs) -> String {
+    if r.rotor.is_empty() {
+        "blade-element rotor".into()
+    } else {
+        r.rotor.join(" ")
+    }
+}
+
+/// Response increments (from each model's own trim) over the window.
+fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::Response> {
+    #[derive(Parser)]
+    struct W {
+        #[command(flatten)]
+        r: ResponseArgs,
+    }
+    let speed = a.response_speed.to_string();
+    let secs = a.seconds.to_string();
+    let cfg = a.config.display().to_string();
+    let mut args = vec![
+        "response",
+        "--config",
+        &cfg,
+        "--speed",
+        &speed,
+        "--input",
+        input,
+        "--duration",
+        &secs,
+    ];
+    let owned: Vec<String> = rotor.forward();
+    args.extend(owned.iter().map(String::as_str));
+    let w = W::try_parse_from(args)?;
+    response::simulate(&w.r)
+}
+
+fn compare(
+    input: &'static str,
+    be: &response::Response,
+    map: &response::Response,
+) -> ResponseAgreement {
+    let inc = |r: &response::Response, k: usize, i: usize| r.nonlinear[k][i] - r.nonlinear[0][i];
+    let n = be.time.len().min(map.time.len());
+    let peak = |i: usize| (0..n).map(|k| inc(be, k, i).abs()).fold(0.0, f64::max);
+    let spec: [(&'static str, usize, f64); 5] = [
+        ("pitch attitude (deg)", 7, PITCH_DEG),
+        ("pitch rate (deg/s)", 4, PITCH_RATE_DPS),
+        ("normal acceleration (g)", 8, NZ_G),
+        (
+            "roll rate (deg/s)",
+            3,
+            ROLL_RATE_DPS.max(RATE_FRACTION * peak(3)),
+        ),
+        (
+            "yaw rate (deg/s)",
+            5,
+            YAW_RATE_DPS.max(RATE_FRACTION * peak(5)),
+        ),
+    ];
+    let bands: Vec<Band> = spec
+        .iter()
+        .map(|&(quantity, i, band)| {
+            let (mut worst, mut at_s) = (0.0f64, 0.0);
+            for k in 0..n {
+                let d = (inc(map, k, i) - inc(be, k, i)).abs();
+                if d > worst || !d.is_finite() {
+                    (worst, at_s) = (d, be.time[k]);
+                }
+            }
+            Band {
+                quantity,
+                worst,
+                at_s,
+                band,
+                pass: worst <= band,
+            }
+        })
+        .collect();
+    ResponseAgreement {
+        input,
+        pass: bands.iter().all(|b| b.pass),
+        bands,
+    }
+}
+
+pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport> {
+    if !(a.seconds > 0.0 && a.seconds <= 60.0) {
+        bail!("--seconds must be between 0 and 60, got {}", a.seconds);
+    }
+    let be = RotorArgs::default();
+    let map = RotorArgs {
+        rotor: vec!["map".into(), a.map.display().to_string()],
+    };
+    progress("trim sweep, blade-element rotor and map");
+    let (tb, tm) = (trims(a, &be)?, trims(a, &map)?);
+    let trim: Vec<TrimAgreement> = tb
+        .iter()
+        .zip(&tm)
+        .map(|(b, m)| {
+            let c = [
+                m.stick_pct.lat - b.stick_pct.lat,
+                m.stick_pct.lon - b.stick_pct.lon,
+                m.stick_pct.col - b.stick_pct.col,
+                m.stick_pct.ped - b.stick_pct.ped,
+            ];
+            let pitch = m.pitch_deg - b.pitch_deg;
+            let torque = 100.0 * (m.main_rotor_torque_ftlb - b.main_rotor_torque_ftlb)
+                / b.main_rotor_torque_ftlb;
+            TrimAgreement {
+                airspeed_kt: b.airspeed_kt,
+                pitch_diff_deg: pitch,
+                control_diff_pct: c,
+                torque_diff_pct: torque,
+                pass: pitch.abs() <= TRIM_PITCH_DEG
+                    && c.iter().all(|v| v.abs() <= TRIM_CONTROL_PCT)
+                    && torque.abs() <= TRIM_TORQUE_PCT,
+            }
+        })
+        .collect();
+    let mut responses = Vec::new();
+    for input in RESPONSES {
+        progress(&format!("{input} at {} kt", a.response_speed));
+        let (rb, rm) = (response(a, &be, input)?, response(a, &map, input)?);
+        responses.push(compare(input, &rb, &rm));
+    }
+    let report = CheckReport {
+        map: a.map.display().to_string(),
+        passed: trim.iter().all(|t| t.pass) && responses.iter().all(|r| r.pass),
+        trim,
+        responses,
+    };
+    if let Some(path) = &a.json {
+        std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(report)
+}
+
+impl CheckReport {
+    /// A table for people.
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "trim: map − blade-element (bands: pitch ±{TRIM_PITCH_DEG}°, controls ±{TRIM_CONTROL_PCT} % travel, torque ±{TRIM_TORQUE_PCT} %)\n  kt   pitch°    lat%    lon%    col%    ped%  torque%\n"
+        );
+        for t in &self.trim {
+            let c = t.control_diff_pct;
+            s += &format!(
+                "{:5.0} {:+7.2} {:+7.2} {:+7.2} {:+7.2} {:+7.2} {:+7.2}  {}\n",
+                t.airspeed_kt,
+                t.pitch_diff_deg,
+                c[0],
+                c[1],
+                c[2],
+                c[3],
+                t.torque_diff_pct,
+                if t.pass { "ok" } else { "OUT" }
+            );
+        }
+        s += "responses: worst |map − blade-element| of the increments from trim\n";
+        for r in &self.responses {
+            s += &format!("  {}: {}\n", r.input, if r.pass { "ok" } else { "OUT" });
+            for b in &r.bands {
+                s += &format!(
+                    "    {:24} {:7.3} at {:4.2} s (band {:.3}) {}\n",
+                    b.quantity,
+                    b.worst,
+                    b.at_s,
+                    b.band,
+                    if b.pass { "ok" } else { "OUT" }
+                );
+            }
+        }
+        s += if self.passed {
+            "PASS: within every band\n"
+        } else {
+            "FAIL: outside a band (see OUT)\n"
+        };
+        s
+    }
+}

@@ -1,0 +1,119 @@
+//! `rotorlab rotor-map build|info`: make a rotor map from the config's own
+//! blade-element rotor, and describe one.
+
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rotor_map::{ConfigId, Resolution};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum RotorMapCommand {
+    /// Build a map from the config's blade-element rotor.
+    Build(BuildArgs),
+    /// Check a map against a config and print what it holds.
+    Info(InfoArgs),
+    /// Judge a map against the blade-element rotor by the FAA bands: trim
+    /// sweep and the four standard responses.
+    Check(crate::commands::rotor_check::CheckArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct BuildArgs {
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    #[arg(long, default_value = "psh.rmap")]
+    pub out: PathBuf,
+    /// Nodes per axis: `N` for all four, or `Nμ,Nμz,Nθ0,NB1s`.
+    #[arg(long, default_value = "11,14,16,17")]
+    pub resolution: Resolution,
+    /// Build threads (default: every core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar (for logs).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct InfoArgs {
+    pub map: PathBuf,
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BuildReport {
+    pub out: String,
+    pub nodes: usize,
+    pub threads: usize,
+    pub seconds: f64,
+    pub file_bytes: usize,
+    pub memory_bytes: usize,
+    pub load_lag_s: f64,
+    pub lock_number: f64,
+}
+
+pub fn build(a: &BuildArgs) -> Result<BuildReport> {
+    let text =
+        std::fs::read(&a.config).with_context(|| format!("cannot read {}", a.config.display()))?;
+    let p = sim_core::config::parse(&String::from_utf8_lossy(&text), &a.config)?;
+    let id = ConfigId {
+        file: a.config.display().to_string(),
+        sha256: rotor_map::file::sha256_hex(&text),
+    };
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    let total = a.resolution.nodes();
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} nodes, {elapsed_precise} elapsed, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_message(format!("building {} on {threads} threads", a.out.display()));
+    let t0 = Instant::now();
+    let map = rotor_map::build(&p, &id, &a.resolution, threads, &|done, _| {
+        bar.set_position(done as u64)
+    })?;
+    bar.finish_and_clear();
+    let seconds = t0.elapsed().as_secs_f64();
+    let file_bytes = rotor_map::file::write(&map, &a.out)?;
+    Ok(BuildReport {
+        out: a.out.display().to_string(),
+        nodes: total,
+        threads,
+        seconds,
+        file_bytes,
+        memory_bytes: map.data_bytes() + std::mem::size_of_val(&map),
+        load_lag_s: map.header.load_lag_s,
+        lock_number: map.header.lock_number,
+    })
+}
+
+pub fn info(a: &InfoArgs) -> Result<String> {
+    let mut p = sim_core::config::load(&a.config)?;
+    let map = rotor_map::install(&mut p, &a.map, &a.config)?;
+    let h = &map.header;
+    Ok(format!(
+        "{}\nvehicle {}, built at {:.0} ft (ρ {:.6} slug/ft³), Ω {:.3} rad/s, Lock number {:.2}, load lag {:.4} s\n{} values per node, {} bytes in memory",
+        sim_core::RotorSurrogate::describe(map.as_ref()),
+        h.vehicle,
+        h.altitude_ft,
+        h.rho_slug_ft3,
+        h.rotor_speed_rad_s,
+        h.lock_number,
+        h.load_lag_s,
+        h.values.len(),
+        map.data_bytes()
+    ))
+}
