@@ -242,15 +242,21 @@ fn main() -> Result<()> {
         }
         Command::Bench(a) => {
             let r = bench::run(&a)?;
-            println!(
-                "{} steps/rev (dt {:.3} ms): {:.0} steps/s, p50 {:.2} µs, p99 {:.2} µs, {:.0}× real time",
-                r.steps_per_rev,
-                r.dt_s * 1e3,
-                r.steps_per_second,
-                r.step_us_p50,
-                r.step_us_p99,
-                r.realtime_factor
-            );
+            println!("{} steps/rev (dt {:.3} ms)", r.steps_per_rev, r.dt_s * 1e3);
+            for f in std::iter::once(&r.figures).chain(r.blade_element.iter()) {
+                println!(
+                    "  {}: {:.0} steps/s, mean {:.3} µs, p50 {:.3} µs, p99 {:.3} µs, {:.0}× real time",
+                    f.rotor,
+                    f.steps_per_second,
+                    f.step_us_mean,
+                    f.step_us_p50,
+                    f.step_us_p99,
+                    f.realtime_factor
+                );
+            }
+            if let (Some(m), Some(p50)) = (r.speedup_mean, r.speedup_p50) {
+                println!("  map speed-up per step (same run): {m:.2}× mean, {p50:.2}× median");
+            }
         }
     }
     Ok(())

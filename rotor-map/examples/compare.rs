@@ -57,6 +57,7 @@ fn main() {
             a1s: sw.a1s,
             b1s: sw.b1s,
             azimuth: 0.0,
+            ..Default::default()
         });
     }
     let qy = qmap.unwrap();

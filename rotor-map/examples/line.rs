@@ -66,6 +66,7 @@ fn main() {
             a1s: a1,
             b1s: b2,
             azimuth: 0.0,
+            ..Default::default()
         });
         let (t, q) = be(v2, c2, a1, b2);
         println!(

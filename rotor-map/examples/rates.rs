@@ -57,6 +57,7 @@ fn main() {
         a1s: aa,
         b1s: bb,
         azimuth: 0.0,
+        ..Default::default()
     });
     println!(
         "BE  F {:8.1} {:8.1} {:8.1}  M {:9.1} {:9.1} {:9.1}",

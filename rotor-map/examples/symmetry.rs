@@ -79,6 +79,7 @@ fn main() {
         a1s: a,
         b1s: b,
         azimuth: 0.0,
+        ..Default::default()
     });
     println!("map      {:?} {:?} {}", l.force, l.moment, l.thrust);
     // Linear-interpolation error over a half spacing h on each axis:

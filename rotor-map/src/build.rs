@@ -27,11 +27,14 @@ pub const AVERAGE_REVS: usize = 2;
 /// Revolutions from the cold start of each μ slice.
 pub const COLD_REVS: usize = 12;
 /// Revolutions settled and averaged for each sensitivity.
-pub const SENS_SETTLE_REVS: usize = 3;
+pub const SENS_SETTLE_REVS: usize = 2;
 pub const SENS_AVERAGE_REVS: usize = 1;
 /// Central-difference steps: cyclic (rad), hub rates (rad/s).
 pub const DELTA_CYCLIC: f64 = 0.5 * std::f64::consts::PI / 180.0;
 pub const DELTA_RATE: f64 = 0.05;
+/// Angular acceleration (rad/s²) and vertical hub acceleration (ft/s²).
+pub const DELTA_ANGULAR_ACCELERATION: f64 = 0.5;
+pub const DELTA_HUB_ACCELERATION: f64 = 3.0;
 
 /// Which config a map comes from.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,12 +52,16 @@ struct Point {
     a1s: f64,
     b1s: f64,
     rates: Vec3,
+    /// ṗ, q̇, ṙ (rad/s²) and the hub's vertical acceleration (ft/s²).
+    acc: [f64; 4],
 }
 
 /// The clamped blade-element rotor the map is built from.
 struct Rig {
     params: Params,
     tip_speed: f64,
+    /// The blades' apparent mass about the hub (what the body carries).
+    apparent: [[f64; 6]; 6],
 }
 
 impl Rig {
@@ -87,6 +94,7 @@ impl Rig {
         params.rigging.lon = unit;
         Ok(Rig {
             tip_speed: p.rotor.nominal_speed * p.rotor.radius,
+            apparent: sim_core::rotor_model::RigidRotor::about(p, Vec3::ZERO).mass_matrix,
             params,
         })
     }
@@ -109,6 +117,14 @@ impl Rig {
             ped: 0.0,
         });
         m.set_state(s);
+        let wdot = Vec3::new(pt.acc[0], pt.acc[1], pt.acc[2]);
+        let a_hub = Vec3::new(0.0, 0.0, pt.acc[3]);
+        m.set_body_mode(if pt.acc == [0.0; 4] {
+            BodyMode::Clamped
+        } else {
+            let vdot = a_hub - wdot.cross(r_hub);
+            BodyMode::Accelerating([vdot.x, vdot.y, vdot.z, wdot.x, wdot.y, wdot.z])
+        });
     }
 
     /// Settle, then average: the NQ quantities and the N/rev cos and sin
@@ -182,17 +198,17 @@ impl Rig {
         let mut out = [0.0; K];
         out[..NQ].copy_from_slice(&mean);
         out[NREV_COS..SENS].copy_from_slice(&harm);
-        for (j, delta) in [DELTA_CYCLIC, DELTA_RATE, DELTA_RATE, DELTA_RATE]
-            .iter()
-            .enumerate()
-        {
+        let (da, dh) = (DELTA_ANGULAR_ACCELERATION, DELTA_HUB_ACCELERATION);
+        let deltas = [DELTA_CYCLIC, DELTA_RATE, DELTA_RATE, DELTA_RATE, da, da, da, dh];
+        for (j, delta) in deltas.iter().enumerate() {
             let shift = |sign: f64| {
                 let mut q = *pt;
                 match j {
                     0 => q.a1s += sign * delta,
                     1 => q.rates.x += sign * delta,
                     2 => q.rates.y += sign * delta,
-                    _ => q.rates.z += sign * delta,
+                    3 => q.rates.z += sign * delta,
+                    k => q.acc[k - 4] += sign * delta,
                 }
                 q
             };
@@ -212,6 +228,14 @@ impl Rig {
             )?;
             for k in 0..NQ {
                 out[SENS + j * NQ + k] = (plus[k] - minus[k]) / (2.0 * delta);
+            }
+            // The hub loads include the apparent-mass reaction, which the
+            // body applies itself: add it back (coordinates (a_hub, ω̇)).
+            if j >= 4 {
+                let col = [3, 4, 5, 2][j - 4];
+                for k in 0..NLOADS {
+                    out[SENS + j * NQ + k] += self.apparent[k][col];
+                }
             }
         }
         Ok((out, periodic))
@@ -400,6 +424,7 @@ fn slice(
                     a1s: 0.0,
                     b1s: axes.cyclic[l],
                     rates: Vec3::ZERO,
+                    acc: [0.0; 4],
                 };
                 let n = axes.index(i, j, k, l);
                 let (v, periodic) = rig.node(&mut m, &from, &pt, settle).map_err(|reason| {

@@ -19,16 +19,17 @@ pub struct Resolution {
 }
 
 impl Default for Resolution {
-    /// 11 × 14 × 16 × 17 = 41,888 nodes (docs/PERFORMANCE.md gives the
-    /// build time, docs/ROTOR_MAP.md the accuracy). μ needs the fewest:
-    /// the loads are nearly quadratic in it. Collective, cyclic and μz
-    /// meet the stall boundary near the 120 kt trim.
+    /// 15 × 12 × 16 × 15 = 43,200 nodes (docs/PERFORMANCE.md gives the
+    /// build time, docs/ROTOR_MAP.md the accuracy). Between 100 and 130 kt
+    /// the retreating-blade stall boundary crosses the cells around the
+    /// trims, and the rate sensitivities change threefold across it: μ and
+    /// collective need the finest spacing there.
     fn default() -> Self {
         Resolution {
-            mu: 11,
-            mu_z: 14,
+            mu: 15,
+            mu_z: 12,
             collective: 16,
-            cyclic: 17,
+            cyclic: 15,
         }
     }
 }
@@ -80,6 +81,9 @@ impl std::str::FromStr for Resolution {
 
 /// Highest advance ratio tabulated (about 150 kt at sea level for PSH).
 pub const MU_MAX: f64 = 0.40;
+/// μ nodes go as (k/(n−1))^power: a little denser near hover, where the
+/// induced inflow falls fastest, without starving the stall region.
+pub const MU_POWER: f64 = 1.3;
 /// Range of μ_z, the hub's own velocity along the shaft over tip speed:
 /// level flight from hover to 150 kt spans 0 to 0.05 for PSH, and climbs,
 /// descents and manoeuvres add about ±0.05.
@@ -90,6 +94,12 @@ pub const MU_Z_RANGE: (f64, f64) = (-0.06, 0.10);
 /// the ends are reached only at low speed, where the rotor is nearly linear
 /// in cyclic.
 pub const CYCLIC_STRETCH: f64 = 2.5;
+/// Collective nodes are spaced finer toward the top of the travel, where
+/// the whole flight envelope sits (PSH trims between 78 % and 93 % of
+/// travel) and where high-speed trims meet the retreating-blade stall
+/// boundary: the spacing at the top is this fraction of a uniform grid's,
+/// rising linearly to 2 − this at the bottom.
+pub const COLLECTIVE_TOP_SPACING: f64 = 0.35;
 
 /// Breakpoints of each axis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -118,10 +128,17 @@ impl Axes {
         let c = (a_max * a_max + b_max * b_max).sqrt();
         Axes {
             mu: (0..r.mu)
-                .map(|k| MU_MAX * (k as f64 / (r.mu - 1) as f64).powf(1.5))
+                .map(|k| MU_MAX * (k as f64 / (r.mu - 1) as f64).powf(MU_POWER))
                 .collect(),
             mu_z: lin(MU_Z_RANGE.0, MU_Z_RANGE.1, r.mu_z),
-            collective: lin(rig.col.lower, rig.col.upper, r.collective),
+            collective: (0..r.collective)
+                .map(|k| {
+                    let s = k as f64 / (r.collective - 1) as f64;
+                    let a = COLLECTIVE_TOP_SPACING;
+                    let g = a * s + (1.0 - a) * s * (2.0 - s);
+                    rig.col.lower + (rig.col.upper - rig.col.lower) * g
+                })
+                .collect(),
             cyclic: (0..r.cyclic)
                 .map(|k| {
                     let s = -1.0 + 2.0 * k as f64 / (r.cyclic - 1) as f64;
@@ -184,7 +201,7 @@ mod tests {
     fn resolution_parses_and_refuses() {
         let r: Resolution = "3".parse().unwrap();
         assert_eq!(r.nodes(), 81);
-        let r: Resolution = "11, 14,16,17".parse().unwrap();
+        let r: Resolution = "15, 12,16,15".parse().unwrap();
         assert_eq!(r, Resolution::default());
         for bad in ["", "1", "3,3", "a,3,3,3", "3,3,3,65"] {
             let e = bad.parse::<Resolution>().unwrap_err().to_string();

@@ -27,9 +27,13 @@ pub const NLOADS: usize = 6;
 pub const NREV_COS: usize = NQ;
 pub const NREV_SIN: usize = NQ + NLOADS;
 /// Sensitivities d/dA1s_w (per rad), d/dp_w, d/dq_w, d/dr (per rad/s),
-/// each a block of NQ.
+/// d/dṗ_w, d/dq̇_w, d/dṙ (per rad/s²) and d/da_z of the hub (per ft/s²),
+/// each a block of NQ. The acceleration ones are the blades' answer to an
+/// accelerating hub beyond their apparent mass, which the body carries.
 pub const SENS: usize = NQ + 2 * NLOADS;
-pub const SENSITIVITIES: [&str; 4] = ["a1s_w", "p_w", "q_w", "r"];
+pub const SENSITIVITIES: [&str; 8] = [
+    "a1s_w", "p_w", "q_w", "r", "pdot_w", "qdot_w", "rdot", "az_hub",
+];
 /// Values per node.
 pub const K: usize = SENS + SENSITIVITIES.len() * NQ;
 

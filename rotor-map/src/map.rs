@@ -125,6 +125,21 @@ impl RotorMap {
         let ax = &self.header.axes;
         let cells: [(usize, f64); 4] = std::array::from_fn(|d| locate(ax.all()[d], x[d]));
         let mut out = [0.0; KX];
+        self.accumulate(&cells, 0..KX, &mut out);
+        for d in 0..4 {
+            let (i, t) = cells[d];
+            let b = ax.all()[d];
+            let h = b[i + 1] - b[i];
+            let c = 0.5 * t * (1.0 - t) * h * h;
+            for q in 0..NQ {
+                out[q] -= c * out[K + d * NQ + q];
+            }
+        }
+        std::array::from_fn(|k| out[k])
+    }
+
+    /// Multilinear sum of values `range` of the 16 corners into `out`.
+    fn accumulate(&self, cells: &[(usize, f64); 4], range: std::ops::Range<usize>, out: &mut [f64]) {
         for corner in 0..16 {
             let mut w = 1.0;
             let mut ix = [0usize; 4];
@@ -141,21 +156,62 @@ impl RotorMap {
             if w == 0.0 {
                 continue;
             }
-            let v = self.node(ix[0], ix[1], ix[2], ix[3]);
-            for (o, &vk) in out.iter_mut().zip(v) {
+            let v = &self.node(ix[0], ix[1], ix[2], ix[3])[range.clone()];
+            for (o, &vk) in out[range.clone()].iter_mut().zip(v) {
                 *o += w * vk;
             }
         }
-        for d in 0..4 {
-            let (i, t) = cells[d];
-            let b = ax.all()[d];
-            let h = b[i + 1] - b[i];
-            let c = 0.5 * t * (1.0 - t) * h * h;
-            for q in 0..NQ {
-                out[q] -= c * out[K + d * NQ + q];
-            }
+    }
+
+    /// Where a query sits on the axes, and its wind-axis frame.
+    fn frame(&self, q: &HubQuery) -> Frame {
+        let h = &self.header;
+        let v = q.hub_air_velocity;
+        let v_xy = (v.x * v.x + v.y * v.y).sqrt();
+        // Wind direction in the shaft plane: (c, s) = (cos β, sin β).
+        let (c, s) = if v_xy > 1e-9 {
+            (v.x / v_xy, v.y / v_xy)
+        } else {
+            (1.0, 0.0)
+        };
+        // Shaft → wind axes is a turn by −β.
+        let (a_w, b_w) = turn(q.a1s, q.b1s, c, -s);
+        let x = [
+            v_xy / h.tip_speed_ft_s,
+            v.z / h.tip_speed_ft_s,
+            q.collective,
+            b_w,
+        ];
+        let ax = &h.axes;
+        Frame {
+            c,
+            s,
+            a_w,
+            cells: std::array::from_fn(|d| locate(ax.all()[d], x[d])),
+            x,
         }
-        std::array::from_fn(|k| out[k])
+    }
+}
+
+/// A query in the map's terms.
+struct Frame {
+    c: f64,
+    s: f64,
+    a_w: f64,
+    x: [f64; 4],
+    cells: [(usize, f64); 4],
+}
+
+impl Frame {
+    /// Wind-axis vector back to shaft axes.
+    fn back(&self, x: f64, y: f64, z: f64) -> Vec3 {
+        let (a, b) = turn(x, y, self.c, self.s);
+        Vec3::new(a, b, z)
+    }
+    /// cos and sin of N times the blade azimuth from the wind.
+    fn nrev(&self, blades: usize, azimuth: f64) -> (f64, f64) {
+        let (sn, cn) = (blades as f64 * (azimuth - self.s.atan2(self.c))).sin_cos();
+        (cn, sn)
     }
 }
 
@@ -185,48 +241,121 @@ impl RotorSurrogate for RotorMap {
                 .unwrap_or(1.0)
     }
 
+    fn vibration(&self, q: &HubQuery) -> (Vec3, Vec3) {
+        let f = self.frame(q);
+        let mut out = [0.0; KX];
+        self.accumulate(&f.cells, NREV_COS..SENS, &mut out);
+        let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
+        let v: [f64; NLOADS] =
+            std::array::from_fn(|i| out[NREV_COS + i] * cn + out[NREV_SIN + i] * sn);
+        (f.back(v[0], v[1], v[2]), f.back(v[3], v[4], v[5]))
+    }
+
     fn loads(&self, q: &HubQuery) -> HubLoads {
-        let h = &self.header;
-        let v = q.hub_air_velocity;
-        let v_xy = (v.x * v.x + v.y * v.y).sqrt();
-        // Wind direction in the shaft plane: (c, s) = (cos β, sin β).
-        let (c, s) = if v_xy > 1e-9 {
-            (v.x / v_xy, v.y / v_xy)
-        } else {
-            (1.0, 0.0)
-        };
-        // Shaft → wind axes is a turn by −β.
-        let (a_w, b_w) = turn(q.a1s, q.b1s, c, -s);
+        let f = self.frame(q);
+        let t = self.interpolate(f.x);
+        let (c, s) = (f.c, f.s);
         let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
-        let x = [
-            v_xy / h.tip_speed_ft_s,
-            v.z / h.tip_speed_ft_s,
-            q.collective,
-            b_w,
+        let w = q.angular_acceleration;
+        let (pd_w, qd_w) = turn(w.x, w.y, c, -s);
+        let d = [
+            f.a_w,
+            p_w,
+            q_w,
+            q.rates.z,
+            pd_w,
+            qd_w,
+            w.z,
+            q.hub_acceleration.z,
         ];
-        let t = self.interpolate(x);
-        let d = [a_w, p_w, q_w, q.rates.z];
         let val: [f64; NQ] = std::array::from_fn(|i| {
-            t[i] + (0..4).map(|j| t[SENS + j * NQ + i] * d[j]).sum::<f64>()
+            t[i] + (0..d.len())
+                .map(|j| t[SENS + j * NQ + i] * d[j])
+                .sum::<f64>()
         });
-        let (sn, cn) = (h.blades as f64 * (q.azimuth - s.atan2(c))).sin_cos();
+        let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
         let nrev: [f64; NLOADS] =
             std::array::from_fn(|i| t[NREV_COS + i] * cn + t[NREV_SIN + i] * sn);
-        let back = |x: f64, y: f64, z: f64| {
-            let (a, b) = turn(x, y, c, s);
-            Vec3::new(a, b, z)
-        };
         let (a1, b1) = turn(val[10], val[11], c, s);
         HubLoads {
-            force: back(val[0], val[1], val[2]),
-            moment: back(val[3], val[4], val[5]),
-            force_nrev: back(nrev[0], nrev[1], nrev[2]),
-            moment_nrev: back(nrev[3], nrev[4], nrev[5]),
+            force: f.back(val[0], val[1], val[2]),
+            moment: f.back(val[3], val[4], val[5]),
+            force_nrev: f.back(nrev[0], nrev[1], nrev[2]),
+            moment_nrev: f.back(nrev[3], nrev[4], nrev[5]),
             thrust: val[6],
             aero_torque: val[7],
             shaft_torque: val[8],
             tpp: [val[9], a1, b1],
             induced_inflow: val[12],
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Axes;
+
+    /// A map whose every value is the same function of the four axes.
+    fn synthetic(f: impl Fn([f64; 4]) -> f64) -> RotorMap {
+        let axes = Axes {
+            mu: vec![0.0, 0.05, 0.15, 0.3, 0.4],
+            mu_z: vec![-0.05, 0.0, 0.02, 0.1],
+            collective: vec![0.0, 0.1, 0.15, 0.3],
+            cyclic: vec![-0.3, -0.1, 0.0, 0.05, 0.3],
+        };
+        let r = axes.resolution();
+        let mut data = Vec::new();
+        for i in 0..r.mu {
+            for j in 0..r.mu_z {
+                for k in 0..r.collective {
+                    for l in 0..r.cyclic {
+                        let x = [axes.mu[i], axes.mu_z[j], axes.collective[k], axes.cyclic[l]];
+                        data.extend(std::iter::repeat_n(f(x), K));
+                    }
+                }
+            }
+        }
+        let header = Header {
+            config_file: String::new(),
+            config_sha256: String::new(),
+            vehicle: String::new(),
+            rotorlab_version: String::new(),
+            altitude_ft: 0.0,
+            rho_slug_ft3: 0.002377,
+            rotor_speed_rad_s: 20.0,
+            tip_speed_ft_s: 600.0,
+            blades: 4,
+            lock_number: 8.0,
+            load_lag_s: 0.1,
+            settle_revs: 0,
+            average_revs: 0,
+            axes,
+            values: names(),
+        };
+        RotorMap::new(header, data)
+    }
+
+    #[test]
+    fn lookup_is_exact_for_quadratics_and_bilinear_terms() {
+        let f = |x: [f64; 4]| {
+            1.0 + 2.0 * x[0] - 3.0 * x[1] * x[1] + 0.5 * x[2] * x[3] + 4.0 * x[3] * x[3]
+                - x[0] * x[0]
+        };
+        let m = synthetic(f);
+        for k in 0..200 {
+            let u = |s: f64| (k as f64 * s).sin() * 0.5 + 0.5;
+            let x = [0.4 * u(1.3), -0.05 + 0.15 * u(2.1), 0.3 * u(0.7), -0.3 + 0.6 * u(3.3)];
+            let v = m.interpolate(x);
+            // The averaged quantities get the curvature correction.
+            assert!((v[0] - f(x)).abs() < 1e-12, "{x:?}: {} vs {}", v[0], f(x));
+        }
+    }
+
+    #[test]
+    fn lookup_clamps_outside_the_table() {
+        let m = synthetic(|x| x[0] + x[1] + x[2] + x[3]);
+        let edge = m.interpolate([0.4, 0.1, 0.3, 0.3])[0];
+        assert_eq!(m.interpolate([9.0, 9.0, 9.0, 9.0])[0], edge);
     }
 }

@@ -23,7 +23,7 @@ use crate::tail_rotor::TailRotorLoads;
 use crate::vec3::{Mat3, Vec3};
 
 /// Whether the body moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BodyMode {
     /// Six-degree-of-freedom flight.
     Free,
@@ -34,6 +34,11 @@ pub enum BodyMode {
     /// inflow run free; the body accelerations it *would* have are computed
     /// (fully coupled) and reported. The thesis's trim condition.
     Held,
+    /// Body held at its velocity and rates, but its accelerations
+    /// prescribed: (V̇, ω̇) in shaft axes. The blades answer a hub that
+    /// accelerates without changing speed (how a rotor map measures its
+    /// sensitivity to hub acceleration). Governed rotor only.
+    Accelerating([f64; 6]),
 }
 
 pub(crate) const NC: usize = 7;
@@ -537,10 +542,14 @@ pub fn evaluate(
     let a_full = a;
 
     // Solve for the core accelerations.
-    let core = if mode != BodyMode::Clamped || nc == 7 {
-        solve_core(&a, &rc, &blades[..nb], nc, mode)
-    } else {
-        [0.0; NC]
+    let core = match mode {
+        BodyMode::Accelerating(acc) => {
+            let mut c = [0.0; NC];
+            c[..6].copy_from_slice(&acc);
+            c
+        }
+        _ if mode != BodyMode::Clamped || nc == 7 => solve_core(&a, &rc, &blades[..nb], nc, mode),
+        _ => [0.0; NC],
     };
 
     let mut dx = [0.0; N_STATES];

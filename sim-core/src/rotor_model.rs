@@ -29,6 +29,11 @@ pub struct HubQuery {
     pub b1s: f64,
     /// Blade-1 azimuth (rad), for the N/rev loads.
     pub azimuth: f64,
+    /// Acceleration of the hub (ft/s²) and the body's angular acceleration
+    /// (rad/s²), without the velocity-product parts (those follow from the
+    /// velocity and rates).
+    pub hub_acceleration: Vec3,
+    pub angular_acceleration: Vec3,
 }
 
 /// A surrogate's answer, in shaft axes.
@@ -61,6 +66,13 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     fn describe(&self) -> String;
     /// Quasi-static hub loads for the query.
     fn loads(&self, q: &HubQuery) -> HubLoads;
+    /// Only the N/rev part of the hub force and moment (what
+    /// [`HubLoads::force_nrev`] and [`HubLoads::moment_nrev`] hold), when
+    /// it can be had for less than the whole answer.
+    fn vibration(&self, q: &HubQuery) -> (Vec3, Vec3) {
+        let l = self.loads(q);
+        (l.force_nrev, l.moment_nrev)
+    }
     /// Time constant (s) with which the hub loads follow their quasi-static
     /// value: the blades' flap response, 16/(γΩ).
     fn load_lag(&self) -> f64;
@@ -74,8 +86,8 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
 /// Schur complement K K^T / S2 of each hinge's coupling column K (the same
 /// elimination [`crate::dynamics`] does every step), taken at zero flap and
 /// lag. For a uniform blade that transmits a quarter of its mass to a
-/// vertical hub acceleration at once; the rest (rigid less apparent) arrives
-/// through the flap response, with the surrogate's lagged loads.
+/// vertical hub acceleration at once; the blades' further response to a
+/// hub acceleration is the surrogate's (its acceleration terms).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidRotor {
     pub mass: f64,
@@ -83,27 +95,29 @@ pub struct RigidRotor {
     pub first_moment: Vec3,
     /// Apparent mass matrix over (V, ω), shaft axes, about the cg.
     pub mass_matrix: [[f64; 6]; 6],
-    /// The blades' mass matrix held rigid at zero flap and lag.
-    pub rigid_mass_matrix: [[f64; 6]; 6],
 }
 
 impl RigidRotor {
-    /// Summed over the azimuths of all blades (axisymmetric for N ≥ 3).
+    /// About the vehicle's cg, summed over the azimuths of all blades
+    /// (axisymmetric for N ≥ 3).
     pub fn of(p: &Params) -> RigidRotor {
+        RigidRotor::about(p, p.rotor.shaft_from_body.mul_vec(p.rotor.hub))
+    }
+
+    /// About a point the hub is at `r_hub` from (shaft axes); `Vec3::ZERO`
+    /// gives it about the hub.
+    pub fn about(p: &Params, r_hub: Vec3) -> RigidRotor {
         let rot = &p.rotor;
         let m = rot.mass;
-        let r_hub = rot.shaft_from_body.mul_vec(rot.hub);
         let mut mass = 0.0;
         let mut first = Vec3::ZERO;
         let mut a = [[0.0; 6]; 6];
-        let mut rigid = [[0.0; 6]; 6];
         for i in 0..rot.blades {
             let psi = std::f64::consts::TAU * i as f64 / rot.blades as f64;
             let e_hat = Vec3::new(psi.cos(), psi.sin(), 0.0);
             let h = r_hub + e_hat * rot.hinge_offset;
             mass += m.mass;
             first += h * m.mass + e_hat * m.s1;
-            let before = a;
             // Rigid: ∫ dm over r = h + s ê of the partial velocities
             // (I, −[r]×) against themselves.
             let c1 = h * m.mass + e_hat * m.s1;
@@ -119,11 +133,6 @@ impl RigidRotor {
                         + m.s1 * (ha[r] * ea[c] + ea[r] * ha[c])
                         + m.s2 * ea[r] * ea[c];
                     a[3 + r][3 + c] += if r == c { diag } else { 0.0 } - rr;
-                }
-            }
-            for r in 0..6 {
-                for c in 0..6 {
-                    rigid[r][c] += a[r][c] - before[r][c];
                 }
             }
             // What the flap (about ê×ẑ, moving along ẑ) and lag (moving
@@ -142,7 +151,6 @@ impl RigidRotor {
             mass,
             first_moment: first,
             mass_matrix: a,
-            rigid_mass_matrix: rigid,
         }
     }
 }

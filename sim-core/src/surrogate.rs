@@ -66,11 +66,13 @@ fn query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
         a1s: swash.a1s,
         b1s: swash.b1s,
         azimuth: st.x[AZIMUTH],
+        hub_acceleration: Vec3::ZERO,
+        angular_acceleration: Vec3::ZERO,
     }
 }
 
 /// Put the lagged loads and inflow of `st` at their quasi-static values for
-/// pilot input `pilot` (a start with the rotor already settled).
+/// pilot input `pilot`, unaccelerated (a start with the rotor settled).
 pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurrogate) {
     let qs = s.loads(&query(p, st, pilot));
     st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs));
@@ -118,15 +120,15 @@ pub fn evaluate(
     let g_s = c_sb.mul_vec(g_b);
     let r_hub = c_sb.mul_vec(rot.hub);
 
-    // The rotor: quasi-static loads, and the lag toward them.
-    let qy = query(p, st, pilot);
-    let qs = s.loads(&qy);
+    // The rotor as the body feels it now: the lagged loads (state), plus
+    // the N/rev part, which does not lag.
+    let mut qy = query(p, st, pilot);
+    let (f_nrev, m_nrev) = s.vibration(&qy);
     let tau = s.load_lag();
     let lagged: [f64; N_LAGGED] = std::array::from_fn(|k| x[LAGGED + k]);
-    let target = targets(&qs);
     let lam_i = x[INFLOW];
-    let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + qs.force_nrev;
-    let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + qs.moment_nrev;
+    let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + f_nrev;
+    let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + m_nrev;
     let tpp = [lagged[TPP], lagged[TPP + 1], lagged[TPP + 2]];
     let v_air = qy.hub_air_velocity;
     let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
@@ -172,28 +174,23 @@ pub fn evaluate(
     let mut rc = [0.0; NC];
     rc[..3].copy_from_slice(&fv.to_array());
     rc[3..6].copy_from_slice(&fw.to_array());
-    let core = if mode == BodyMode::Clamped {
-        [0.0; NC]
-    } else if solve_spd(&mut a, &mut rc, 6) {
-        rc
-    } else {
-        [f64::NAN; NC]
-    };
-    // The blade inertia the hinges held back reaches the hub through the
-    // flap response: it joins the lagged loads' target.
-    let mut target = target;
-    let mut extra = [0.0; 6];
-    for r in 0..6 {
-        for c in 0..6 {
-            extra[r] -= (rigid.rigid_mass_matrix[r][c] - rigid.mass_matrix[r][c]) * core[c];
+    let core = match mode {
+        BodyMode::Clamped => [0.0; NC],
+        BodyMode::Accelerating(acc) => {
+            let mut c = [0.0; NC];
+            c[..6].copy_from_slice(&acc);
+            c
         }
-    }
-    let f_extra = Vec3::new(extra[0], extra[1], extra[2]);
-    let m_extra = Vec3::new(extra[3], extra[4], extra[5]) - r_hub.cross(f_extra);
-    for k in 0..3 {
-        target[F + k] += f_extra.to_array()[k];
-        target[M + k] += m_extra.to_array()[k];
-    }
+        _ if solve_spd(&mut a, &mut rc, 6) => rc,
+        _ => [f64::NAN; NC],
+    };
+    // The quasi-static loads the lagged ones follow, for this motion and
+    // this acceleration (which the lagged loads produced: no loop).
+    let wdot_s = Vec3::new(core[3], core[4], core[5]);
+    qy.hub_acceleration = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
+    qy.angular_acceleration = wdot_s;
+    let qs = s.loads(&qy);
+    let target = targets(&qs);
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
     let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
 

@@ -32,18 +32,83 @@ pub struct BenchArgs {
     pub json: Option<PathBuf>,
 }
 
+/// One model's figures.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchFigures {
+    pub rotor: String,
+    pub steps: u64,
+    pub steps_per_second: f64,
+    pub step_us_mean: f64,
+    pub step_us_p50: f64,
+    pub step_us_p99: f64,
+    pub realtime_factor: f64,
+    pub resets: u64,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     pub config: String,
     pub steps_per_rev: usize,
     pub dt_s: f64,
-    pub steps: u64,
     pub wall_s: f64,
-    pub steps_per_second: f64,
-    pub step_us_p50: f64,
-    pub step_us_p99: f64,
-    pub realtime_factor: f64,
-    pub resets: u64,
+    /// The rotor asked for.
+    pub figures: BenchFigures,
+    /// With a rotor map: the blade-element rotor, stepped in the same run
+    /// (alternating 100-step chunks, so that both see the same machine).
+    pub blade_element: Option<BenchFigures>,
+    /// Blade-element cost over map cost per step (mean and median).
+    pub speedup_mean: Option<f64>,
+    pub speedup_p50: Option<f64>,
+}
+
+/// A model stepped from a fixed state, restored every so often.
+struct Runner {
+    m: Model,
+    start: sim_core::Snapshot,
+    samples: Vec<f64>,
+    resets: u64,
+}
+
+impl Runner {
+    fn new(p: sim_core::Params) -> Runner {
+        let m = Model::new(p);
+        Runner {
+            start: m.snapshot(),
+            m,
+            samples: Vec::with_capacity(1 << 20),
+            resets: 0,
+        }
+    }
+
+    fn chunk(&mut self, reset_every: u64) {
+        let u = Stick::default();
+        for _ in 0..100 {
+            let s = Instant::now();
+            let r = self.m.step(&u);
+            self.samples.push(s.elapsed().as_secs_f64() * 1e6);
+            if r.is_err() || self.m.frame().is_multiple_of(reset_every.max(1)) {
+                self.m.restore(&self.start);
+                self.resets += 1;
+            }
+        }
+    }
+
+    fn figures(mut self, dt: f64) -> BenchFigures {
+        let wall_us: f64 = self.samples.iter().sum();
+        let n = self.samples.len();
+        self.samples.sort_by(f64::total_cmp);
+        let pct = |q: f64| self.samples[((n - 1) as f64 * q) as usize];
+        BenchFigures {
+            rotor: self.m.params().rotor_model.describe(),
+            steps: n as u64,
+            steps_per_second: n as f64 / (wall_us * 1e-6),
+            step_us_mean: wall_us / n as f64,
+            step_us_p50: pct(0.5),
+            step_us_p99: pct(0.99),
+            realtime_factor: n as f64 * dt / (wall_us * 1e-6),
+            resets: self.resets,
+        }
+    }
 }
 
 pub fn run(a: &BenchArgs) -> Result<BenchReport> {
@@ -57,39 +122,37 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         }
         p.steps_per_rev = n;
     }
-    let mut m = Model::new(p);
-    let start = m.snapshot();
-    let u = Stick::default();
-    let mut samples: Vec<f64> = Vec::with_capacity(1 << 20);
-    let (mut steps, mut resets) = (0u64, 0u64);
+    let reference = (!p.rotor_model.is_blade_element()).then(|| {
+        let mut b = p.clone();
+        b.rotor_model = sim_core::Rotor::BladeElement;
+        Runner::new(b)
+    });
+    let dt = p.dt();
+    let spr = p.steps_per_rev;
+    let mut runners: Vec<Runner> = std::iter::once(Runner::new(p)).chain(reference).collect();
     let t0 = Instant::now();
     while t0.elapsed().as_secs_f64() < a.seconds {
-        for _ in 0..100 {
-            let s = Instant::now();
-            let r = m.step(&u);
-            samples.push(s.elapsed().as_secs_f64() * 1e6);
-            steps += 1;
-            if r.is_err() || m.frame().is_multiple_of(a.reset_every.max(1)) {
-                m.restore(&start);
-                resets += 1;
-            }
+        for r in runners.iter_mut() {
+            r.chunk(a.reset_every);
         }
     }
     let wall = t0.elapsed().as_secs_f64();
-    samples.sort_by(f64::total_cmp);
-    let pct = |q: f64| samples[((samples.len() - 1) as f64 * q) as usize];
-    let dt = m.dt();
+    let mut figs = runners.into_iter().map(|r| r.figures(dt));
+    let figures = figs.next().ok_or_else(|| anyhow::anyhow!("no model was stepped"))?;
+    let blade_element = figs.next();
     let report = BenchReport {
         config: a.config.display().to_string(),
-        steps_per_rev: m.params().steps_per_rev,
+        steps_per_rev: spr,
         dt_s: dt,
-        steps,
         wall_s: wall,
-        steps_per_second: steps as f64 / wall,
-        step_us_p50: pct(0.5),
-        step_us_p99: pct(0.99),
-        realtime_factor: steps as f64 * dt / wall,
-        resets,
+        speedup_mean: blade_element
+            .as_ref()
+            .map(|b| b.step_us_mean / figures.step_us_mean),
+        speedup_p50: blade_element
+            .as_ref()
+            .map(|b| b.step_us_p50 / figures.step_us_p50),
+        figures,
+        blade_element,
     };
     if let Some(path) = &a.json {
         std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")

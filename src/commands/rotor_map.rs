@@ -26,7 +26,7 @@ pub struct BuildArgs {
     #[arg(long, default_value = "psh.rmap")]
     pub out: PathBuf,
     /// Nodes per axis: `N` for all four, or `Nμ,Nμz,Nθ0,NB1s`.
-    #[arg(long, default_value = "11,14,16,17")]
+    #[arg(long, default_value = "15,12,16,15")]
     pub resolution: Resolution,
     /// Build threads (default: every core).
     #[arg(long)]

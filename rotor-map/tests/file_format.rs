@@ -1,0 +1,117 @@
+//! Issue 6: a map file is versioned, checksummed and tied to its config;
+//! anything else is refused with a typed error, never a panic.
+
+use rotor_map::{file, ConfigId, MapError, Resolution};
+use std::path::{Path, PathBuf};
+
+fn config() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml")
+}
+
+/// A 2-node-per-axis map of PSH (16 nodes, well under a second).
+fn tiny() -> (rotor_map::RotorMap, Vec<u8>) {
+    let text = std::fs::read(config()).unwrap();
+    let p = sim_core::config::load(&config()).unwrap();
+    let id = ConfigId {
+        file: "configs/psh.toml".into(),
+        sha256: file::sha256_hex(&text),
+    };
+    let map = rotor_map::build(&p, &id, &"2".parse::<Resolution>().unwrap(), 2, &|_, _| {})
+        .unwrap();
+    let bytes = file::encode(&map);
+    (map, bytes)
+}
+
+fn decode(b: &[u8]) -> Result<rotor_map::RotorMap, MapError> {
+    file::decode(b, Path::new("test.rmap"))
+}
+
+#[test]
+fn issue6_round_trip_is_exact() {
+    let (map, bytes) = tiny();
+    let back = decode(&bytes).unwrap();
+    assert_eq!(back.header, map.header);
+    assert!(back.tabulated().eq(map.tabulated()));
+    // Bit-identical on a rebuild: slices are independent of threads.
+    let (again, bytes2) = tiny();
+    assert_eq!(bytes, bytes2);
+    assert_eq!(again.header, map.header);
+}
+
+#[test]
+fn issue6_truncated_files_are_refused_at_every_length() {
+    let (_, bytes) = tiny();
+    let mut lengths: Vec<usize> = (0..64).collect();
+    lengths.extend((64..bytes.len()).step_by(997));
+    lengths.push(bytes.len() - 1);
+    for n in lengths {
+        match decode(&bytes[..n]) {
+            Err(MapError::Truncated { .. }) | Err(MapError::NotAMap { .. }) => {}
+            Err(MapError::Corrupt { why, .. }) if n >= bytes.len() - 32 => {
+                assert!(why.contains("checksum") || why.contains("follow"), "{n}: {why}")
+            }
+            other => panic!("{n} of {} bytes: {other:?}", bytes.len()),
+        }
+    }
+}
+
+#[test]
+fn issue6_damaged_files_are_refused() {
+    let (_, bytes) = tiny();
+    // One flipped bit anywhere past the signature and version fails the
+    // checksum.
+    for at in [20, bytes.len() / 2, bytes.len() - 40, bytes.len() - 1] {
+        let mut b = bytes.clone();
+        b[at] ^= 0x10;
+        let e = decode(&b).unwrap_err();
+        assert!(matches!(e, MapError::Corrupt { .. }), "byte {at}: {e}");
+        assert!(e.to_string().contains("test.rmap"), "{e}");
+    }
+    let mut long = bytes.clone();
+    long.extend_from_slice(b"extra");
+    assert!(matches!(decode(&long), Err(MapError::Corrupt { .. })));
+    let mut sig = bytes.clone();
+    sig[0] = b'X';
+    assert!(matches!(decode(&sig), Err(MapError::NotAMap { .. })));
+}
+
+#[test]
+fn issue6_other_format_versions_are_refused() {
+    let (_, bytes) = tiny();
+    for v in [0u32, file::FORMAT_VERSION + 1, u32::MAX] {
+        let mut b = bytes.clone();
+        b[8..12].copy_from_slice(&v.to_le_bytes());
+        match decode(&b) {
+            Err(MapError::Version {
+                found, expected, ..
+            }) => {
+                assert_eq!((found, expected), (v, file::FORMAT_VERSION));
+            }
+            other => panic!("version {v}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn issue6_a_map_from_another_config_is_refused() {
+    let (map, bytes) = tiny();
+    let dir = std::env::temp_dir().join(format!("rotorlab-map-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("psh.rmap");
+    std::fs::write(&path, &bytes).unwrap();
+    let other = dir.join("other.toml");
+    let mut text = std::fs::read_to_string(config()).unwrap();
+    text.push_str("\n# one more comment\n");
+    std::fs::write(&other, &text).unwrap();
+    let mut p = sim_core::config::load(&other).unwrap();
+    let e = rotor_map::install(&mut p, &path, &other).unwrap_err();
+    assert!(matches!(e, MapError::OtherConfig { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(msg.contains("other.toml") && msg.contains(&map.header.config_sha256), "{msg}");
+    assert!(p.rotor_model.is_blade_element(), "a refused map must not be installed");
+    // The config it was built from is accepted.
+    let mut p = sim_core::config::load(&config()).unwrap();
+    rotor_map::install(&mut p, &path, &config()).unwrap();
+    assert!(!p.rotor_model.is_blade_element());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,172 @@
+//! Issue 6: the rotor map from the command line: built, refused when it is
+//! not the right file, and flown by every command through `--rotor`.
+
+mod procs;
+use procs::{root, tmp, BIN};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn rotorlab(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A coarse map (2 nodes per axis: a second to build) in this test's folder.
+fn coarse_map(test: &str) -> PathBuf {
+    let out = tmp(test, "coarse.rmap");
+    let o = rotorlab(&[
+        "rotor-map",
+        "build",
+        "--resolution",
+        "2",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    out
+}
+
+/// `sim` with the given map: must fail with exit code 1 (an error, not a
+/// panic) and say why, naming the file.
+fn refused(map: &Path, config: &str, why: &str) {
+    let o = rotorlab(&[
+        "sim",
+        "--config",
+        config,
+        "--duration",
+        "0.1",
+        "--rotor",
+        "map",
+        map.to_str().unwrap(),
+    ]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    assert!(e.contains(why), "expected `{why}` in: {e}");
+    assert!(
+        e.contains(map.file_name().unwrap().to_str().unwrap()),
+        "{e}"
+    );
+}
+
+#[test]
+fn issue6_bad_map_files_are_refused_by_name_and_reason() {
+    let good = coarse_map("refuse");
+    let bytes = std::fs::read(&good).unwrap();
+    let write = |name: &str, b: &[u8]| {
+        let p = tmp("refuse", name);
+        std::fs::write(&p, b).unwrap();
+        p
+    };
+    refused(&tmp("refuse", "missing.rmap"), "configs/psh.toml", "cannot read");
+    refused(
+        &write("truncated.rmap", &bytes[..bytes.len() / 2]),
+        "configs/psh.toml",
+        "truncated",
+    );
+    let mut flipped = bytes.clone();
+    let mid = flipped.len() / 2;
+    flipped[mid] ^= 1;
+    refused(&write("flipped.rmap", &flipped), "configs/psh.toml", "corrupt");
+    let mut old = bytes.clone();
+    old[8..12].copy_from_slice(&0u32.to_le_bytes());
+    refused(&write("old.rmap", &old), "configs/psh.toml", "format version 0");
+    refused(
+        &write("text.rmap", b"rotor map, honest"),
+        "configs/psh.toml",
+        "not a rotor map",
+    );
+    // The same vehicle with one parameter changed is another config.
+    let text = std::fs::read_to_string(root().join("configs/psh.toml")).unwrap();
+    let other = tmp("refuse", "heavier.toml");
+    std::fs::write(&other, text.replacen("value = 20000.0", "value = 21000.0", 1)).unwrap();
+    refused(&good, other.to_str().unwrap(), "built from a different config");
+    // And a usage mistake is a clear error too.
+    let o = rotorlab(&["sim", "--duration", "0.1", "--rotor", "map"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--rotor map needs the map file"), "{}", stderr(&o));
+}
+
+#[test]
+fn issue6_every_command_flies_the_map() {
+    let map = coarse_map("every");
+    let m = map.to_str().unwrap();
+    let csv_be = tmp("every", "be.csv");
+    let csv_map = tmp("every", "map.csv");
+    for (csv, rotor) in [(&csv_be, None), (&csv_map, Some(m))] {
+        let mut a = vec!["sim", "--duration", "1", "--csv", csv.to_str().unwrap()];
+        if let Some(m) = rotor {
+            a.extend(["--rotor", "map", m]);
+        }
+        let o = rotorlab(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // Same rows and columns, different rotor.
+    let (a, b) = (
+        std::fs::read_to_string(&csv_be).unwrap(),
+        std::fs::read_to_string(&csv_map).unwrap(),
+    );
+    assert_eq!(a.lines().count(), b.lines().count());
+    assert_eq!(a.lines().next(), b.lines().next());
+    assert_ne!(a, b, "the map run must differ from the blade-element run");
+    let out = tmp("every", "out.json");
+    let o_ = out.to_str().unwrap();
+    let lin = tmp("every", "lin.json");
+    let resp = tmp("every", "resp");
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["bench", "--seconds", "0.3"],
+        vec!["trim", "--speeds", "0,60", "--out", o_],
+        vec!["linearize", "--speed", "60", "--out", lin.to_str().unwrap()],
+        vec![
+            "response",
+            "--input",
+            "lat-impulse",
+            "--duration",
+            "1",
+            "--out",
+            resp.to_str().unwrap(),
+        ],
+    ];
+    for mut a in runs {
+        a.extend(["--rotor", "map", m]);
+        let o = rotorlab(&a);
+        assert!(o.status.success(), "{a:?}: {}", stderr(&o));
+    }
+    // bench measures the blade-element rotor in the same run.
+    let o = rotorlab(&["bench", "--seconds", "0.3", "--rotor", "map", m]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("blade-element rotor:") && s.contains("speed-up"), "{s}");
+    // A map has no blade states for a 10-DOF model, and says so.
+    let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no blade states"), "{}", stderr(&o));
+    // fly hands --rotor to the model process; the flight matches `sim`.
+    let fly_csv = tmp("every", "fly.csv");
+    let o = rotorlab(&[
+        "fly",
+        "--lockstep",
+        "--afap",
+        "--duration",
+        "1",
+        "--rerun",
+        "off",
+        "--prefix",
+        &procs::prefix("every"),
+        "--input-log",
+        tmp("every", "inputs.csv").to_str().unwrap(),
+        "--csv",
+        fly_csv.to_str().unwrap(),
+        "--rotor",
+        "map",
+        m,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
