@@ -61,10 +61,11 @@ fn main() -> Result<()> {
         Command::RotorMap(rotor_map::RotorMapCommand::Build(a)) => {
             let r = rotor_map::build(&a)?;
             eprintln!(
-                "built {} nodes in {:.1} s on {} threads: {} ({:.2} MB file, {:.2} MB in memory); load lag {:.4} s (Lock number {:.2})",
+                "built {} nodes in {:.1} s on {} threads ({} past the rotor's lag stop, filled from a neighbour): {} ({:.2} MB file, {:.2} MB in memory); load lag {:.4} s (Lock number {:.2})",
                 r.nodes,
                 r.seconds,
                 r.threads,
+                r.filled_nodes,
                 r.out,
                 r.file_bytes as f64 / 1e6,
                 r.memory_bytes as f64 / 1e6,

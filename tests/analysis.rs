@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 fn args(input: InputKind) -> ResponseArgs {
     ResponseArgs {
+        rotor: Default::default(),
         config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
         speed: 115.0,
         altitude_ft: None,
@@ -100,6 +101,7 @@ fn bode_of_a_known_second_order_system_is_exact() {
 fn sweep_identification_matches_the_linear_model_in_the_handling_band() {
     use rotorlab::commands::freq::{compute, FreqArgs, InputAxis, Output};
     let a = FreqArgs {
+        rotor: Default::default(),
         config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
         speed: 115.0,
         input: InputAxis::Lon,

@@ -17,6 +17,7 @@ fn trim_writes_json_csv_and_svg() {
     use rotorlab::commands::trim::{run, TrimArgs};
     let d = dir("trim");
     let a = TrimArgs {
+        rotor: Default::default(),
         config: config(),
         speeds: "0,60".into(),
         climb_fpm: 0.0,
@@ -59,6 +60,7 @@ fn trim_writes_json_csv_and_svg() {
 fn linearize_response_and_freq_write_their_files() {
     let d = dir("lin");
     let lin = rotorlab::commands::linearize::LinearizeArgs {
+        rotor: Default::default(),
         config: config(),
         speed: 115.0,
         altitude_ft: None,
@@ -86,6 +88,7 @@ fn linearize_response_and_freq_write_their_files() {
 
     use rotorlab::commands::response::{run, InputKind, ResponseArgs};
     let r = ResponseArgs {
+        rotor: Default::default(),
         config: config(),
         speed: 115.0,
         altitude_ft: None,
@@ -111,6 +114,7 @@ fn linearize_response_and_freq_write_their_files() {
 
     use rotorlab::commands::freq::{FreqArgs, InputAxis, Output};
     let f = FreqArgs {
+        rotor: Default::default(),
         config: config(),
         speed: 115.0,
         input: InputAxis::Lat,

@@ -18,14 +18,15 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A coarse map (2 nodes per axis: a second to build) in this test's folder.
-fn coarse_map(test: &str) -> PathBuf {
+/// A coarse map (`resolution` nodes per axis: 2 builds in a tenth of a
+/// second, 6 in about six seconds and flies) in this test's folder.
+fn coarse_map(test: &str, resolution: &str) -> PathBuf {
     let out = tmp(test, "coarse.rmap");
     let o = rotorlab(&[
         "rotor-map",
         "build",
         "--resolution",
-        "2",
+        resolution,
         "--quiet",
         "--out",
         out.to_str().unwrap(),
@@ -59,14 +60,18 @@ fn refused(map: &Path, config: &str, why: &str) {
 
 #[test]
 fn issue6_bad_map_files_are_refused_by_name_and_reason() {
-    let good = coarse_map("refuse");
+    let good = coarse_map("refuse", "2");
     let bytes = std::fs::read(&good).unwrap();
     let write = |name: &str, b: &[u8]| {
         let p = tmp("refuse", name);
         std::fs::write(&p, b).unwrap();
         p
     };
-    refused(&tmp("refuse", "missing.rmap"), "configs/psh.toml", "cannot read");
+    refused(
+        &tmp("refuse", "missing.rmap"),
+        "configs/psh.toml",
+        "cannot read",
+    );
     refused(
         &write("truncated.rmap", &bytes[..bytes.len() / 2]),
         "configs/psh.toml",
@@ -75,10 +80,18 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
     let mut flipped = bytes.clone();
     let mid = flipped.len() / 2;
     flipped[mid] ^= 1;
-    refused(&write("flipped.rmap", &flipped), "configs/psh.toml", "corrupt");
+    refused(
+        &write("flipped.rmap", &flipped),
+        "configs/psh.toml",
+        "corrupt",
+    );
     let mut old = bytes.clone();
     old[8..12].copy_from_slice(&0u32.to_le_bytes());
-    refused(&write("old.rmap", &old), "configs/psh.toml", "format version 0");
+    refused(
+        &write("old.rmap", &old),
+        "configs/psh.toml",
+        "format version 0",
+    );
     refused(
         &write("text.rmap", b"rotor map, honest"),
         "configs/psh.toml",
@@ -87,17 +100,29 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
     // The same vehicle with one parameter changed is another config.
     let text = std::fs::read_to_string(root().join("configs/psh.toml")).unwrap();
     let other = tmp("refuse", "heavier.toml");
-    std::fs::write(&other, text.replacen("value = 20000.0", "value = 21000.0", 1)).unwrap();
-    refused(&good, other.to_str().unwrap(), "built from a different config");
+    std::fs::write(
+        &other,
+        text.replacen("value = 20000.0", "value = 21000.0", 1),
+    )
+    .unwrap();
+    refused(
+        &good,
+        other.to_str().unwrap(),
+        "built from a different config",
+    );
     // And a usage mistake is a clear error too.
     let o = rotorlab(&["sim", "--duration", "0.1", "--rotor", "map"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--rotor map needs the map file"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--rotor map needs the map file"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
 fn issue6_every_command_flies_the_map() {
-    let map = coarse_map("every");
+    let map = coarse_map("every", "6");
     let m = map.to_str().unwrap();
     let csv_be = tmp("every", "be.csv");
     let csv_map = tmp("every", "map.csv");
@@ -143,7 +168,10 @@ fn issue6_every_command_flies_the_map() {
     // bench measures the blade-element rotor in the same run.
     let o = rotorlab(&["bench", "--seconds", "0.3", "--rotor", "map", m]);
     let s = String::from_utf8_lossy(&o.stdout);
-    assert!(s.contains("blade-element rotor:") && s.contains("speed-up"), "{s}");
+    assert!(
+        s.contains("blade-element rotor:") && s.contains("speed-up"),
+        "{s}"
+    );
     // A map has no blade states for a 10-DOF model, and says so.
     let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
     assert_eq!(o.status.code(), Some(1));

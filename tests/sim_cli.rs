@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 fn args(csv: PathBuf, duration: f64) -> SimArgs {
     SimArgs {
+        rotor: Default::default(),
         config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
         duration: Some(duration),
         script: None,

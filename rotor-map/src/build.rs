@@ -199,7 +199,16 @@ impl Rig {
         out[..NQ].copy_from_slice(&mean);
         out[NREV_COS..SENS].copy_from_slice(&harm);
         let (da, dh) = (DELTA_ANGULAR_ACCELERATION, DELTA_HUB_ACCELERATION);
-        let deltas = [DELTA_CYCLIC, DELTA_RATE, DELTA_RATE, DELTA_RATE, da, da, da, dh];
+        let deltas = [
+            DELTA_CYCLIC,
+            DELTA_RATE,
+            DELTA_RATE,
+            DELTA_RATE,
+            da,
+            da,
+            da,
+            dh,
+        ];
         for (j, delta) in deltas.iter().enumerate() {
             let shift = |sign: f64| {
                 let mut q = *pt;
@@ -324,7 +333,7 @@ pub fn build(
     let per_slice = total / resolution.mu;
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let slices: Mutex<Vec<Option<Vec<f64>>>> = Mutex::new(vec![None; resolution.mu]);
+    let slices: Mutex<Vec<Option<(Vec<f64>, usize)>>> = Mutex::new(vec![None; resolution.mu]);
     let failure: Mutex<Option<MapError>> = Mutex::new(None);
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
@@ -353,15 +362,17 @@ pub fn build(
         return Err(e);
     }
     let mut data = Vec::with_capacity(total * K);
+    let mut filled = 0;
     for (i, s) in slices
         .into_inner()
         .map_err(|_| MapError::Unsupported("a build thread panicked".into()))?
         .into_iter()
         .enumerate()
     {
-        let s = s.ok_or_else(|| MapError::Unsupported(format!("slice {i} was not built")))?;
+        let (s, f) = s.ok_or_else(|| MapError::Unsupported(format!("slice {i} was not built")))?;
         debug_assert_eq!(s.len(), per_slice * K);
         data.extend_from_slice(&s);
+        filled += f;
     }
     let rot = &p.rotor;
     let air = sim_core::atmosphere::standard(p.initial.altitude);
@@ -382,6 +393,7 @@ pub fn build(
         load_lag_s: 16.0 / (lock * rot.nominal_speed),
         settle_revs: SETTLE_REVS,
         average_revs: AVERAGE_REVS,
+        filled_nodes: filled,
         axes,
         values: names(),
     };
@@ -397,13 +409,14 @@ fn slice(
     done: &AtomicUsize,
     total: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Vec<f64>, MapError> {
+) -> Result<(Vec<f64>, usize), MapError> {
     let r = axes.resolution();
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
     let mut from = *m.state();
     let mut settle = COLD_REVS;
     let mut out = vec![0.0; r.mu_z * r.collective * r.cyclic * K];
+    let mut failed = Vec::new();
     for j in 0..r.mu_z {
         for kk in 0..r.collective {
             let k = if j % 2 == 0 {
@@ -427,23 +440,50 @@ fn slice(
                     acc: [0.0; 4],
                 };
                 let n = axes.index(i, j, k, l);
-                let (v, periodic) = rig.node(&mut m, &from, &pt, settle).map_err(|reason| {
-                    MapError::BuildDiverged {
-                        node: n,
-                        mu: pt.mu,
-                        mu_z: pt.mu_z,
-                        collective_deg: pt.collective.to_degrees(),
-                        cyclic_deg: pt.b1s.to_degrees(),
-                        reason,
-                    }
-                })?;
                 let local = n - axes.index(i, 0, 0, 0);
-                out[local * K..(local + 1) * K].copy_from_slice(&v);
-                from = periodic;
-                settle = SETTLE_REVS;
+                // From the neighbour's periodic state, or else from cold.
+                let solved = rig.node(&mut m, &from, &pt, settle).or_else(|_| {
+                    let cold = *Model::new(rig.params.clone()).state();
+                    rig.node(&mut m, &cold, &pt, COLD_REVS)
+                });
+                match solved {
+                    Ok((v, periodic)) => {
+                        out[local * K..(local + 1) * K].copy_from_slice(&v);
+                        from = periodic;
+                        settle = SETTLE_REVS;
+                    }
+                    Err(reason) => failed.push((local, (j, k, l), pt, reason)),
+                }
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             }
         }
     }
-    Ok(out)
+    // A node where the blade-element rotor itself cannot run (far past
+    // stall at the corners of the table, where the lag hinge reaches its
+    // stop) takes the values of the nearest node on its cyclic line that
+    // did run. They are counted in the header.
+    let ok = |l: usize, j: usize, k: usize, failed: &[(usize, (usize, usize, usize), Point, String)]| {
+        let n = axes.index(i, j, k, l) - axes.index(i, 0, 0, 0);
+        !failed.iter().any(|f| f.0 == n)
+    };
+    for (local, (j, k, l), pt, reason) in &failed {
+        let near = (1..r.cyclic)
+            .flat_map(|d| [l.checked_sub(d), Some(l + d)])
+            .flatten()
+            .find(|&c| c < r.cyclic && ok(c, *j, *k, &failed));
+        let Some(c) = near else {
+            return Err(MapError::BuildDiverged {
+                node: axes.index(i, *j, *k, *l),
+                mu: pt.mu,
+                mu_z: pt.mu_z,
+                collective_deg: pt.collective.to_degrees(),
+                cyclic_deg: pt.b1s.to_degrees(),
+                reason: format!("{reason}; no node on its cyclic line ran either"),
+            });
+        };
+        let src = axes.index(i, *j, *k, c) - axes.index(i, 0, 0, 0);
+        let v: Vec<f64> = out[src * K..(src + 1) * K].to_vec();
+        out[local * K..(local + 1) * K].copy_from_slice(&v);
+    }
+    Ok((out, failed.len()))
 }

@@ -19,17 +19,17 @@ pub struct Resolution {
 }
 
 impl Default for Resolution {
-    /// 15 × 12 × 16 × 15 = 43,200 nodes (docs/PERFORMANCE.md gives the
-    /// build time, docs/ROTOR_MAP.md the accuracy). Between 100 and 130 kt
-    /// the retreating-blade stall boundary crosses the cells around the
-    /// trims, and the rate sensitivities change threefold across it: μ and
-    /// collective need the finest spacing there.
+    /// 11 × 14 × 16 × 17 = 41,888 nodes (docs/PERFORMANCE.md gives the
+    /// build time, docs/ROTOR_MAP.md the accuracy and the other grids
+    /// tried). Between 100 and 130 kt the retreating-blade stall boundary
+    /// crosses the cells around the trims; collective, cyclic and μz need
+    /// the finest spacing there, μ the least.
     fn default() -> Self {
         Resolution {
-            mu: 15,
-            mu_z: 12,
+            mu: 11,
+            mu_z: 14,
             collective: 16,
-            cyclic: 15,
+            cyclic: 17,
         }
     }
 }
@@ -40,6 +40,17 @@ impl Resolution {
     }
     pub fn as_array(&self) -> [usize; 4] {
         [self.mu, self.mu_z, self.collective, self.cyclic]
+    }
+}
+
+impl std::fmt::Display for Resolution {
+    /// The `--resolution` form: `Nμ,Nμz,Nθ0,NB1s`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{},{},{},{}",
+            self.mu, self.mu_z, self.collective, self.cyclic
+        )
     }
 }
 
@@ -83,7 +94,7 @@ impl std::str::FromStr for Resolution {
 pub const MU_MAX: f64 = 0.40;
 /// μ nodes go as (k/(n−1))^power: a little denser near hover, where the
 /// induced inflow falls fastest, without starving the stall region.
-pub const MU_POWER: f64 = 1.3;
+pub const MU_POWER: f64 = 1.5;
 /// Range of μ_z, the hub's own velocity along the shaft over tip speed:
 /// level flight from hover to 150 kt spans 0 to 0.05 for PSH, and climbs,
 /// descents and manoeuvres add about ±0.05.
@@ -201,7 +212,7 @@ mod tests {
     fn resolution_parses_and_refuses() {
         let r: Resolution = "3".parse().unwrap();
         assert_eq!(r.nodes(), 81);
-        let r: Resolution = "15, 12,16,15".parse().unwrap();
+        let r: Resolution = "11, 14,16,17".parse().unwrap();
         assert_eq!(r, Resolution::default());
         for bad in ["", "1", "3,3", "a,3,3,3", "3,3,3,65"] {
             let e = bad.parse::<Resolution>().unwrap_err().to_string();

@@ -27,6 +27,10 @@ pub struct Header {
     /// Revolutions settled and averaged per node.
     pub settle_revs: usize,
     pub average_revs: usize,
+    /// Nodes where the blade-element rotor could not run (past its lag
+    /// stop, deep in stall at the table's corners), filled from the
+    /// nearest node on their cyclic line.
+    pub filled_nodes: usize,
     pub axes: Axes,
     /// Names of the values stored per node.
     pub values: Vec<String>,
@@ -139,7 +143,12 @@ impl RotorMap {
     }
 
     /// Multilinear sum of values `range` of the 16 corners into `out`.
-    fn accumulate(&self, cells: &[(usize, f64); 4], range: std::ops::Range<usize>, out: &mut [f64]) {
+    fn accumulate(
+        &self,
+        cells: &[(usize, f64); 4],
+        range: std::ops::Range<usize>,
+        out: &mut [f64],
+    ) {
         for corner in 0..16 {
             let mut w = 1.0;
             let mut ix = [0usize; 4];
@@ -235,10 +244,6 @@ impl RotorSurrogate for RotorMap {
 
     fn load_lag(&self) -> f64 {
         self.header.load_lag_s
-            * std::env::var("LAGSCALE")
-                .ok()
-                .and_then(|v| v.parse::<f64>().ok())
-                .unwrap_or(1.0)
     }
 
     fn vibration(&self, q: &HubQuery) -> (Vec3, Vec3) {
@@ -330,6 +335,7 @@ mod tests {
             load_lag_s: 0.1,
             settle_revs: 0,
             average_revs: 0,
+            filled_nodes: 0,
             axes,
             values: names(),
         };
@@ -345,7 +351,12 @@ mod tests {
         let m = synthetic(f);
         for k in 0..200 {
             let u = |s: f64| (k as f64 * s).sin() * 0.5 + 0.5;
-            let x = [0.4 * u(1.3), -0.05 + 0.15 * u(2.1), 0.3 * u(0.7), -0.3 + 0.6 * u(3.3)];
+            let x = [
+                0.4 * u(1.3),
+                -0.05 + 0.15 * u(2.1),
+                0.3 * u(0.7),
+                -0.3 + 0.6 * u(3.3),
+            ];
             let v = m.interpolate(x);
             // The averaged quantities get the curvature correction.
             assert!((v[0] - f(x)).abs() < 1e-12, "{x:?}: {} vs {}", v[0], f(x));

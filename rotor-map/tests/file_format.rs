@@ -16,8 +16,8 @@ fn tiny() -> (rotor_map::RotorMap, Vec<u8>) {
         file: "configs/psh.toml".into(),
         sha256: file::sha256_hex(&text),
     };
-    let map = rotor_map::build(&p, &id, &"2".parse::<Resolution>().unwrap(), 2, &|_, _| {})
-        .unwrap();
+    let map =
+        rotor_map::build(&p, &id, &"2".parse::<Resolution>().unwrap(), 2, &|_, _| {}).unwrap();
     let bytes = file::encode(&map);
     (map, bytes)
 }
@@ -48,7 +48,10 @@ fn issue6_truncated_files_are_refused_at_every_length() {
         match decode(&bytes[..n]) {
             Err(MapError::Truncated { .. }) | Err(MapError::NotAMap { .. }) => {}
             Err(MapError::Corrupt { why, .. }) if n >= bytes.len() - 32 => {
-                assert!(why.contains("checksum") || why.contains("follow"), "{n}: {why}")
+                assert!(
+                    why.contains("checksum") || why.contains("follow"),
+                    "{n}: {why}"
+                )
             }
             other => panic!("{n} of {} bytes: {other:?}", bytes.len()),
         }
@@ -107,8 +110,14 @@ fn issue6_a_map_from_another_config_is_refused() {
     let e = rotor_map::install(&mut p, &path, &other).unwrap_err();
     assert!(matches!(e, MapError::OtherConfig { .. }), "{e}");
     let msg = e.to_string();
-    assert!(msg.contains("other.toml") && msg.contains(&map.header.config_sha256), "{msg}");
-    assert!(p.rotor_model.is_blade_element(), "a refused map must not be installed");
+    assert!(
+        msg.contains("other.toml") && msg.contains(&map.header.config_sha256),
+        "{msg}"
+    );
+    assert!(
+        p.rotor_model.is_blade_element(),
+        "a refused map must not be installed"
+    );
     // The config it was built from is accepted.
     let mut p = sim_core::config::load(&config()).unwrap();
     rotor_map::install(&mut p, &path, &config()).unwrap();

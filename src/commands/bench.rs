@@ -138,7 +138,9 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
     }
     let wall = t0.elapsed().as_secs_f64();
     let mut figs = runners.into_iter().map(|r| r.figures(dt));
-    let figures = figs.next().ok_or_else(|| anyhow::anyhow!("no model was stepped"))?;
+    let figures = figs
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("no model was stepped"))?;
     let blade_element = figs.next();
     let report = BenchReport {
         config: a.config.display().to_string(),

@@ -68,6 +68,8 @@ pub struct Band {
     pub at_s: f64,
     pub band: f64,
     pub pass: bool,
+    /// When the difference first left the band.
+    pub first_out_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -164,11 +166,14 @@ fn compare(
     let bands: Vec<Band> = spec
         .iter()
         .map(|&(quantity, i, band)| {
-            let (mut worst, mut at_s) = (0.0f64, 0.0);
+            let (mut worst, mut at_s, mut first_out_s) = (0.0f64, 0.0, None);
             for k in 0..n {
                 let d = (inc(map, k, i) - inc(be, k, i)).abs();
                 if d > worst || !d.is_finite() {
                     (worst, at_s) = (d, be.time[k]);
+                }
+                if !(d <= band) && first_out_s.is_none() {
+                    first_out_s = Some(be.time[k]);
                 }
             }
             Band {
@@ -177,6 +182,7 @@ fn compare(
                 at_s,
                 band,
                 pass: worst <= band,
+                first_out_s,
             }
         })
         .collect();
@@ -270,7 +276,10 @@ impl CheckReport {
                     b.worst,
                     b.at_s,
                     b.band,
-                    if b.pass { "ok" } else { "OUT" }
+                    match b.first_out_s {
+                        None => "ok".to_string(),
+                        Some(t) => format!("OUT from {t:.2} s"),
+                    }
                 );
             }
         }

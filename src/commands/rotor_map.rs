@@ -26,7 +26,7 @@ pub struct BuildArgs {
     #[arg(long, default_value = "psh.rmap")]
     pub out: PathBuf,
     /// Nodes per axis: `N` for all four, or `Nμ,Nμz,Nθ0,NB1s`.
-    #[arg(long, default_value = "15,12,16,15")]
+    #[arg(long, default_value_t = Resolution::default())]
     pub resolution: Resolution,
     /// Build threads (default: every core).
     #[arg(long)]
@@ -53,6 +53,7 @@ pub struct BuildReport {
     pub memory_bytes: usize,
     pub load_lag_s: f64,
     pub lock_number: f64,
+    pub filled_nodes: usize,
 }
 
 pub fn build(a: &BuildArgs) -> Result<BuildReport> {
@@ -97,6 +98,7 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
         memory_bytes: map.data_bytes() + std::mem::size_of_val(&map),
         load_lag_s: map.header.load_lag_s,
         lock_number: map.header.lock_number,
+        filled_nodes: map.header.filled_nodes,
     })
 }
 

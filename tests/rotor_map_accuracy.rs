@@ -1,0 +1,101 @@
+//! Issue 6: the default rotor map against the blade-element rotor it was
+//! built from, by the FAA Part 60 bands (rotorlab::commands::rotor_check),
+//! and a deliberately coarse map caught by the same checks.
+//!
+//! The default map takes about three and a half minutes to build on two
+//! cores; it is built once, in this process.
+
+use rotor_map::{file, ConfigId, Resolution};
+use rotorlab::commands::rotor_check::{self, CheckArgs, CheckReport};
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn build(resolution: &str, name: &str) -> PathBuf {
+    let cfg = root().join("configs/psh.toml");
+    let text = std::fs::read(&cfg).unwrap();
+    let p = sim_core::config::load(&cfg).unwrap();
+    let id = ConfigId {
+        file: "configs/psh.toml".into(),
+        sha256: file::sha256_hex(&text),
+    };
+    let r: Resolution = resolution.parse().unwrap();
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let map = rotor_map::build(&p, &id, &r, threads, &|_, _| {}).unwrap();
+    let dir = std::env::temp_dir().join(format!("rotorlab-acc-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join(name);
+    file::write(&map, &out).unwrap();
+    out
+}
+
+fn check(map: &Path) -> CheckReport {
+    let a = CheckArgs {
+        map: map.to_path_buf(),
+        config: root().join("configs/psh.toml"),
+        speeds: "0:120:10".into(),
+        response_speed: 115.0,
+        seconds: 5.0,
+        json: None,
+    };
+    let r = rotor_check::run(&a, &mut |_| {}).unwrap();
+    eprintln!("{}\n{}", map.display(), r.table());
+    r
+}
+
+#[test]
+fn issue6_default_map_against_the_blade_element_rotor() {
+    let r = check(&build(&Resolution::default().to_string(), "default.rmap"));
+    // Trim, hover to 120 kt every 10 kt: every point inside every band.
+    assert_eq!(r.trim.len(), 13);
+    for t in &r.trim {
+        assert!(t.pass, "{t:?}");
+    }
+    let worst_torque = r
+        .trim
+        .iter()
+        .map(|t| t.torque_diff_pct.abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_torque < rotor_check::TRIM_TORQUE_PCT,
+        "{worst_torque}"
+    );
+    // The two impulses stay inside the short-term bands for 5 s, n_z
+    // included: the lagged loads follow the flap response (a quasi-static
+    // rotor misses the one-frame impulse's n_z, see tests/analysis.rs).
+    for name in ["long-impulse", "lat-impulse"] {
+        let resp = r.responses.iter().find(|x| x.input == name).unwrap();
+        assert!(resp.pass, "{name}: {:?}", resp.bands);
+    }
+    // The 1 in lateral step and the pedal doublet leave the bands once the
+    // aircraft departs (after 0.5–1.8 s): recorded in docs/ROTOR_MAP.md
+    // as the open part of issue 6; the check must say so, not hide it.
+    for name in ["lat-step", "pedal-doublet"] {
+        let resp = r.responses.iter().find(|x| x.input == name).unwrap();
+        let first = resp
+            .bands
+            .iter()
+            .filter_map(|b| b.first_out_s)
+            .fold(f64::MAX, f64::min);
+        assert!(first > 0.4, "{name} leaves a band at {first} s");
+    }
+    assert!(!r.passed);
+}
+
+#[test]
+fn issue6_a_coarse_map_is_caught() {
+    let r = check(&build("3", "coarse.rmap"));
+    let trim_out = r.trim.iter().filter(|t| !t.pass).count();
+    let impulses_out = r
+        .responses
+        .iter()
+        .filter(|x| x.input.ends_with("impulse") && !x.pass)
+        .count();
+    assert!(
+        trim_out + impulses_out > 0,
+        "a 3-node map passed everything the default map passes"
+    );
+    assert!(!r.passed);
+}
