@@ -94,7 +94,7 @@ impl Rig {
         params.rigging.lon = unit;
         Ok(Rig {
             tip_speed: p.rotor.nominal_speed * p.rotor.radius,
-            apparent: sim_core::rotor_model::RigidRotor::about(p, Vec3::ZERO).mass_matrix,
+            apparent: sim_core::rotor_model::BladeInertia::about(p, Vec3::ZERO).mass_matrix,
             params,
         })
     }
@@ -333,7 +333,7 @@ pub fn build(
     let per_slice = total / resolution.mu;
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let slices: Mutex<Vec<Option<(Vec<f64>, usize)>>> = Mutex::new(vec![None; resolution.mu]);
+    let slices: Mutex<Vec<Option<Slice>>> = Mutex::new(vec![None; resolution.mu]);
     let failure: Mutex<Option<MapError>> = Mutex::new(None);
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
@@ -400,6 +400,18 @@ pub fn build(
     Ok(RotorMap::new(header, data))
 }
 
+/// A built slice's values and how many of its nodes were filled.
+type Slice = (Vec<f64>, usize);
+
+/// A node the blade-element rotor could not run: its place in the slice,
+/// its (μz, θ0, B1s) indices, where it is and why.
+struct Failed {
+    local: usize,
+    at: (usize, usize, usize),
+    pt: Point,
+    reason: String,
+}
+
 /// One slice of constant μ, walked so that each node starts from a
 /// neighbour: μz outermost, then collective and cyclic back and forth.
 fn slice(
@@ -409,7 +421,7 @@ fn slice(
     done: &AtomicUsize,
     total: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<(Vec<f64>, usize), MapError> {
+) -> Result<Slice, MapError> {
     let r = axes.resolution();
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
@@ -419,13 +431,13 @@ fn slice(
     let mut failed = Vec::new();
     for j in 0..r.mu_z {
         for kk in 0..r.collective {
-            let k = if j % 2 == 0 {
+            let k = if j.is_multiple_of(2) {
                 kk
             } else {
                 r.collective - 1 - kk
             };
             for ll in 0..r.cyclic {
-                let l = if (j * r.collective + kk) % 2 == 0 {
+                let l = if (j * r.collective + kk).is_multiple_of(2) {
                     ll
                 } else {
                     r.cyclic - 1 - ll
@@ -452,7 +464,12 @@ fn slice(
                         from = periodic;
                         settle = SETTLE_REVS;
                     }
-                    Err(reason) => failed.push((local, (j, k, l), pt, reason)),
+                    Err(reason) => failed.push(Failed {
+                        local,
+                        at: (j, k, l),
+                        pt,
+                        reason,
+                    }),
                 }
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
             }
@@ -462,11 +479,17 @@ fn slice(
     // stall at the corners of the table, where the lag hinge reaches its
     // stop) takes the values of the nearest node on its cyclic line that
     // did run. They are counted in the header.
-    let ok = |l: usize, j: usize, k: usize, failed: &[(usize, (usize, usize, usize), Point, String)]| {
+    let ok = |l: usize, j: usize, k: usize, failed: &[Failed]| {
         let n = axes.index(i, j, k, l) - axes.index(i, 0, 0, 0);
-        !failed.iter().any(|f| f.0 == n)
+        !failed.iter().any(|f| f.local == n)
     };
-    for (local, (j, k, l), pt, reason) in &failed {
+    for Failed {
+        local,
+        at: (j, k, l),
+        pt,
+        reason,
+    } in &failed
+    {
         let near = (1..r.cyclic)
             .flat_map(|d| [l.checked_sub(d), Some(l + d)])
             .flatten()

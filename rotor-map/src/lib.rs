@@ -7,6 +7,9 @@
 //! [`sim_core::RotorSurrogate`] interface ([`RotorMap`]). Design and
 //! accuracy: docs/ROTOR_MAP.md.
 
+// `!(x > 0.0)` is used on purpose: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod build;
 pub mod error;
 pub mod file;

@@ -89,7 +89,7 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
 /// vertical hub acceleration at once; the blades' further response to a
 /// hub acceleration is the surrogate's (its acceleration terms).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidRotor {
+pub struct BladeInertia {
     pub mass: f64,
     /// Mass times the rotor's centre of mass (the hub) from the cg.
     pub first_moment: Vec3,
@@ -97,16 +97,16 @@ pub struct RigidRotor {
     pub mass_matrix: [[f64; 6]; 6],
 }
 
-impl RigidRotor {
+impl BladeInertia {
     /// About the vehicle's cg, summed over the azimuths of all blades
     /// (axisymmetric for N ≥ 3).
-    pub fn of(p: &Params) -> RigidRotor {
-        RigidRotor::about(p, p.rotor.shaft_from_body.mul_vec(p.rotor.hub))
+    pub fn of(p: &Params) -> BladeInertia {
+        BladeInertia::about(p, p.rotor.shaft_from_body.mul_vec(p.rotor.hub))
     }
 
     /// About a point the hub is at `r_hub` from (shaft axes); `Vec3::ZERO`
     /// gives it about the hub.
-    pub fn about(p: &Params, r_hub: Vec3) -> RigidRotor {
+    pub fn about(p: &Params, r_hub: Vec3) -> BladeInertia {
         let rot = &p.rotor;
         let m = rot.mass;
         let mut mass = 0.0;
@@ -147,7 +147,7 @@ impl RigidRotor {
                 }
             }
         }
-        RigidRotor {
+        BladeInertia {
             mass,
             first_moment: first,
             mass_matrix: a,
@@ -165,7 +165,7 @@ pub enum Rotor {
     /// A surrogate answering with hub loads, and the blades as a rigid body.
     Surrogate {
         surrogate: Arc<dyn RotorSurrogate>,
-        rigid: RigidRotor,
+        rigid: Box<BladeInertia>,
     },
 }
 
@@ -174,7 +174,7 @@ impl Rotor {
     pub fn surrogate(p: &Params, surrogate: Arc<dyn RotorSurrogate>) -> Rotor {
         Rotor::Surrogate {
             surrogate,
-            rigid: RigidRotor::of(p),
+            rigid: Box::new(BladeInertia::of(p)),
         }
     }
     pub fn is_blade_element(&self) -> bool {

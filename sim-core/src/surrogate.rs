@@ -2,7 +2,7 @@
 //! ([`crate::rotor_model::RotorSurrogate`]; derivation in docs/ROTOR_MAP.md).
 //!
 //! The blades join the fuselage's 6×6 mass matrix with their apparent mass
-//! ([`RigidRotor`]: rigid, less what the flap and lag hinges free), and
+//! ([`BladeInertia`]: rigid, less what the flap and lag hinges free), and
 //! their weight acts at the hub. The surrogate supplies everything else the blades do to the
 //! hub (aerodynamics, flapping, the velocity-product and gyroscopic terms of
 //! their periodic motion) as loads. Those loads reach the hub through the
@@ -15,7 +15,7 @@ use crate::atmosphere;
 use crate::controls::Stick;
 use crate::dynamics::{put3, solve_spd, BodyMode, Outputs, NC};
 use crate::params::Params;
-use crate::rotor_model::{HubQuery, RigidRotor, RotorSurrogate};
+use crate::rotor_model::{BladeInertia, HubQuery, RotorSurrogate};
 use crate::state::*;
 use crate::vec3::Vec3;
 
@@ -94,7 +94,7 @@ pub fn evaluate(
     mode: BodyMode,
     out: Option<&mut Outputs>,
     s: &dyn RotorSurrogate,
-    rigid: &RigidRotor,
+    rigid: &BladeInertia,
 ) -> [f64; N_STATES] {
     let x = &st.x;
     let rot = &p.rotor;

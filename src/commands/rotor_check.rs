@@ -58,6 +58,8 @@ pub struct TrimAgreement {
     pub control_diff_pct: [f64; 4],
     pub torque_diff_pct: f64,
     pub pass: bool,
+    /// Why a point has no differences: a trim that failed.
+    pub note: Option<String>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -77,6 +79,8 @@ pub struct ResponseAgreement {
     pub input: &'static str,
     pub bands: Vec<Band>,
     pub pass: bool,
+    /// Why there are no bands: the map could not fly the response.
+    pub note: Option<String>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -93,24 +97,9 @@ fn trims(a: &CheckArgs, rotor: &RotorArgs) -> Result<Vec<TrimPoint>> {
         .into_iter()
         .map(|kt| TrimCondition::level(kt, p.initial.altitude))
         .collect();
-    let pts = sweep(&p, &conds, false, |_| {})?;
-    if let Some(bad) = pts.iter().find(|t| !t.converged) {
-        bail!(
-            "{}: trim failed at {} kt: {}",
-            rotor_name(rotor),
-            bad.airspeed_kt,
-            bad.message.clone().unwrap_or_default()
-        );
-    }
-    Ok(pts)
-}
-
-fn rotor_name(r: &RotorArgs) -> String {
-    if r.rotor.is_empty() {
-        "blade-element rotor".into()
-    } else {
-        r.rotor.join(" ")
-    }
+    // Every speed is attempted: a map that cannot trim where the
+    // blade-element rotor can is a failed point, not a failed check.
+    sweep(&p, &conds, true, |_| {})
 }
 
 /// Response increments (from each model's own trim) over the window.
@@ -172,7 +161,8 @@ fn compare(
                 if d > worst || !d.is_finite() {
                     (worst, at_s) = (d, be.time[k]);
                 }
-                if !(d <= band) && first_out_s.is_none() {
+                let inside = d <= band; // false for NaN too
+                if !inside && first_out_s.is_none() {
                     first_out_s = Some(be.time[k]);
                 }
             }
@@ -190,6 +180,7 @@ fn compare(
         input,
         pass: bands.iter().all(|b| b.pass),
         bands,
+        note: None,
     }
 }
 
@@ -203,10 +194,30 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     };
     progress("trim sweep, blade-element rotor and map");
     let (tb, tm) = (trims(a, &be)?, trims(a, &map)?);
+    if let Some(bad) = tb.iter().find(|t| !t.converged) {
+        bail!(
+            "the blade-element rotor does not trim at {} kt ({}): choose other --speeds",
+            bad.airspeed_kt,
+            bad.message.clone().unwrap_or_default()
+        );
+    }
     let trim: Vec<TrimAgreement> = tb
         .iter()
         .zip(&tm)
         .map(|(b, m)| {
+            if !m.converged {
+                return TrimAgreement {
+                    airspeed_kt: b.airspeed_kt,
+                    pitch_diff_deg: f64::NAN,
+                    control_diff_pct: [f64::NAN; 4],
+                    torque_diff_pct: f64::NAN,
+                    pass: false,
+                    note: Some(format!(
+                        "the map does not trim: {}",
+                        m.message.clone().unwrap_or_default()
+                    )),
+                };
+            }
             let c = [
                 m.stick_pct.lat - b.stick_pct.lat,
                 m.stick_pct.lon - b.stick_pct.lon,
@@ -224,14 +235,23 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
                 pass: pitch.abs() <= TRIM_PITCH_DEG
                     && c.iter().all(|v| v.abs() <= TRIM_CONTROL_PCT)
                     && torque.abs() <= TRIM_TORQUE_PCT,
+                note: None,
             }
         })
         .collect();
     let mut responses = Vec::new();
     for input in RESPONSES {
         progress(&format!("{input} at {} kt", a.response_speed));
-        let (rb, rm) = (response(a, &be, input)?, response(a, &map, input)?);
-        responses.push(compare(input, &rb, &rm));
+        let rb = response(a, &be, input)?;
+        responses.push(match response(a, &map, input) {
+            Ok(rm) => compare(input, &rb, &rm),
+            Err(e) => ResponseAgreement {
+                input,
+                bands: Vec::new(),
+                pass: false,
+                note: Some(format!("the map could not fly it: {e:#}")),
+            },
+        });
     }
     let report = CheckReport {
         map: a.map.display().to_string(),
@@ -253,6 +273,10 @@ impl CheckReport {
             "trim: map − blade-element (bands: pitch ±{TRIM_PITCH_DEG}°, controls ±{TRIM_CONTROL_PCT} % travel, torque ±{TRIM_TORQUE_PCT} %)\n  kt   pitch°    lat%    lon%    col%    ped%  torque%\n"
         );
         for t in &self.trim {
+            if let Some(n) = &t.note {
+                s += &format!("{:5.0}  OUT: {n}\n", t.airspeed_kt);
+                continue;
+            }
             let c = t.control_diff_pct;
             s += &format!(
                 "{:5.0} {:+7.2} {:+7.2} {:+7.2} {:+7.2} {:+7.2} {:+7.2}  {}\n",
@@ -269,6 +293,9 @@ impl CheckReport {
         s += "responses: worst |map − blade-element| of the increments from trim\n";
         for r in &self.responses {
             s += &format!("  {}: {}\n", r.input, if r.pass { "ok" } else { "OUT" });
+            if let Some(n) = &r.note {
+                s += &format!("    {n}\n");
+            }
             for b in &r.bands {
                 s += &format!(
                     "    {:24} {:7.3} at {:4.2} s (band {:.3}) {}\n",

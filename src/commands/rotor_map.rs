@@ -5,6 +5,7 @@ use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rotor_map::{ConfigId, Resolution};
 use serde::Serialize;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -83,8 +84,16 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
     );
     bar.set_message(format!("building {} on {threads} threads", a.out.display()));
     let t0 = Instant::now();
-    let map = rotor_map::build(&p, &id, &a.resolution, threads, &|done, _| {
-        bar.set_position(done as u64)
+    // Without a terminal (CI logs) the bar does not draw: a line every 10 %.
+    let terminal = std::io::stderr().is_terminal();
+    let map = rotor_map::build(&p, &id, &a.resolution, threads, &|done, total| {
+        bar.set_position(done as u64);
+        if !terminal && !a.quiet && (done * 10 / total != (done - 1) * 10 / total) {
+            eprintln!(
+                "rotor-map build: {done}/{total} nodes, {:.0} s",
+                t0.elapsed().as_secs_f64()
+            );
+        }
     })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
