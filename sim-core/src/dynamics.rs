@@ -20,7 +20,7 @@ use crate::rotor_model::Rotor;
 use crate::section::section_load;
 use crate::state::*;
 use crate::tail_rotor::TailRotorLoads;
-use crate::vec3::{Mat3, Vec3};
+use crate::vec3::{Mat3, Quat, Vec3};
 
 /// Whether the body moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -207,6 +207,89 @@ fn solve_core(
     core
 }
 
+/// What every evaluation starts from, whichever rotor flies: attitude, air,
+/// gravity and controls, in body axes and in shaft axes.
+pub(crate) struct FlightFrame {
+    pub q: Quat,
+    pub c_eb: Mat3,
+    pub v_b: Vec3,
+    pub w_b: Vec3,
+    pub altitude: f64,
+    pub air: atmosphere::Air,
+    pub wind_b: Vec3,
+    pub stick: Stick,
+    pub swash: Swashplate,
+    pub omega: f64,
+    pub v_s: Vec3,
+    pub w_s: Vec3,
+    pub g_s: Vec3,
+    pub wind_s: Vec3,
+    pub r_hub: Vec3,
+}
+
+impl FlightFrame {
+    pub(crate) fn of(p: &Params, st: &StateVector, pilot: &Stick) -> FlightFrame {
+        let x = &st.x;
+        let q = st.quat();
+        let c_eb = q.earth_from_body();
+        let v_b = st.vec3(VEL);
+        let w_b = st.vec3(RATE);
+        let altitude = -x[POS + 2];
+        let wind_b = c_eb.tmul_vec(p.wind_ned);
+        let g_b = if p.physics.gravity {
+            c_eb.tmul_vec(Vec3::Z * p.gravity)
+        } else {
+            Vec3::ZERO
+        };
+        let stick = p.rigging.clamp(p.trim + *pilot);
+        let c_sb = &p.rotor.shaft_from_body;
+        FlightFrame {
+            q,
+            c_eb,
+            v_b,
+            w_b,
+            altitude,
+            air: atmosphere::standard(altitude),
+            wind_b,
+            stick,
+            swash: p.rigging.apply(stick),
+            omega: x[ROTOR_SPEED],
+            v_s: c_sb.mul_vec(v_b),
+            w_s: c_sb.mul_vec(w_b),
+            g_s: c_sb.mul_vec(g_b),
+            wind_s: c_sb.mul_vec(wind_b),
+            r_hub: c_sb.mul_vec(p.rotor.hub),
+        }
+    }
+
+    /// The body's kinematics (free flight only), the azimuth and the yaw
+    /// filter into `dx`, given the body accelerations.
+    pub(crate) fn kinematics(
+        &self,
+        p: &Params,
+        x: &[f64; N_STATES],
+        mode: BodyMode,
+        vdot_b: Vec3,
+        wdot_b: Vec3,
+        dx: &mut [f64; N_STATES],
+    ) {
+        if mode == BodyMode::Free {
+            let pos_dot = self.c_eb.mul_vec(self.v_b);
+            let qd = self.q.derivative(self.w_b);
+            dx[POS..POS + 3].copy_from_slice(&pos_dot.to_array());
+            dx[VEL..VEL + 3].copy_from_slice(&vdot_b.to_array());
+            dx[RATE..RATE + 3].copy_from_slice(&wdot_b.to_array());
+            dx[QUAT..QUAT + 4].copy_from_slice(&[qd.w, qd.x, qd.y, qd.z]);
+        }
+        dx[AZIMUTH] = self.omega;
+        let (f0, f1) =
+            p.yaw_filter
+                .derivative(x[YAW_FILTER], x[YAW_FILTER + 1], self.w_b.z.to_degrees());
+        dx[YAW_FILTER] = f0;
+        dx[YAW_FILTER + 1] = f1;
+    }
+}
+
 /// Time derivative of the state for pilot inputs `pilot` (inches, added to
 /// the trim offsets). Fills `out` when given.
 pub fn evaluate(
@@ -222,32 +305,28 @@ pub fn evaluate(
     let x = &st.x;
     let rot = &p.rotor;
     let nb = rot.blades;
-    let q = st.quat();
-    let c_eb = q.earth_from_body();
-    let v_b = st.vec3(VEL);
-    let w_b = st.vec3(RATE);
-    let altitude = -x[POS + 2];
-    let air = atmosphere::standard(altitude);
-    let wind_b = c_eb.tmul_vec(p.wind_ned);
-    let g_b = if p.physics.gravity {
-        c_eb.tmul_vec(Vec3::Z * p.gravity)
-    } else {
-        Vec3::ZERO
-    };
-    let stick = p.rigging.clamp(p.trim + *pilot);
-    let swash = p.rigging.apply(stick);
-    let omega = x[ROTOR_SPEED];
+    let frame = FlightFrame::of(p, st, pilot);
+    let FlightFrame {
+        c_eb,
+        v_b,
+        w_b,
+        altitude,
+        air,
+        wind_b,
+        stick,
+        swash,
+        omega,
+        v_s,
+        w_s,
+        g_s,
+        wind_s,
+        r_hub,
+        ..
+    } = frame;
     let psi = x[AZIMUTH];
     let lam = st.inflow();
     let tip_speed = omega * rot.radius;
-
-    // Shaft-axis quantities.
     let c_sb = &rot.shaft_from_body;
-    let v_s = c_sb.mul_vec(v_b);
-    let w_s = c_sb.mul_vec(w_b);
-    let g_s = c_sb.mul_vec(g_b);
-    let wind_s = c_sb.mul_vec(wind_b);
-    let r_hub = c_sb.mul_vec(rot.hub);
     let z = Vec3::Z;
     let big_w = w_s + z * omega;
     let w_x_oz = w_s.cross(z * omega);
@@ -578,25 +657,9 @@ pub fn evaluate(
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
     let vdot_b = c_sb.tmul_vec(vdot_s);
     let wdot_b = c_sb.tmul_vec(wdot_s);
-    if mode == BodyMode::Free {
-        let pos_dot = c_eb.mul_vec(v_b);
-        let qd = q.derivative(w_b);
-        dx[POS..POS + 3].copy_from_slice(&pos_dot.to_array());
-        dx[VEL..VEL + 3].copy_from_slice(&vdot_b.to_array());
-        dx[RATE..RATE + 3].copy_from_slice(&wdot_b.to_array());
-        dx[QUAT] = qd.w;
-        dx[QUAT + 1] = qd.x;
-        dx[QUAT + 2] = qd.y;
-        dx[QUAT + 3] = qd.z;
-    }
-    dx[AZIMUTH] = omega;
+    frame.kinematics(p, x, mode, vdot_b, wdot_b, &mut dx);
     dx[ROTOR_SPEED] = if nc == 7 { core[6] } else { 0.0 };
     dx[INFLOW..INFLOW + dlam.len()].copy_from_slice(&dlam);
-    let (f0, f1) = p
-        .yaw_filter
-        .derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
-    dx[YAW_FILTER] = f0;
-    dx[YAW_FILTER + 1] = f1;
 
     if let Some(o) = out {
         let omega_dot = if nc == 7 { core[6] } else { 0.0 };

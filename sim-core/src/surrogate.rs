@@ -11,9 +11,8 @@
 //! state hold the lagged loads, and the first inflow slot the lagged λ_i.
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
-use crate::atmosphere;
 use crate::controls::Stick;
-use crate::dynamics::{put3, solve_spd, BodyMode, Outputs, NC};
+use crate::dynamics::{put3, solve_spd, BodyMode, FlightFrame, Outputs, NC};
 use crate::params::Params;
 use crate::rotor_model::{BladeInertia, HubQuery, RotorSurrogate};
 use crate::state::*;
@@ -98,27 +97,23 @@ pub fn evaluate(
 ) -> [f64; N_STATES] {
     let x = &st.x;
     let rot = &p.rotor;
-    let q = st.quat();
-    let c_eb = q.earth_from_body();
-    let v_b = st.vec3(VEL);
-    let w_b = st.vec3(RATE);
-    let altitude = -x[POS + 2];
-    let air = atmosphere::standard(altitude);
-    let wind_b = c_eb.tmul_vec(p.wind_ned);
-    let g_b = if p.physics.gravity {
-        c_eb.tmul_vec(Vec3::Z * p.gravity)
-    } else {
-        Vec3::ZERO
-    };
-    let stick = p.rigging.clamp(p.trim + *pilot);
-    let swash = p.rigging.apply(stick);
-    let omega = x[ROTOR_SPEED];
+    let frame = FlightFrame::of(p, st, pilot);
+    let FlightFrame {
+        v_b,
+        w_b,
+        air,
+        wind_b,
+        stick,
+        swash,
+        omega,
+        v_s,
+        w_s,
+        g_s,
+        r_hub,
+        ..
+    } = frame;
     let tip_speed = omega * rot.radius;
     let c_sb = &rot.shaft_from_body;
-    let v_s = c_sb.mul_vec(v_b);
-    let w_s = c_sb.mul_vec(w_b);
-    let g_s = c_sb.mul_vec(g_b);
-    let r_hub = c_sb.mul_vec(rot.hub);
 
     // The rotor as the body feels it now: the lagged loads (state), plus
     // the N/rev part, which does not lag.
@@ -195,24 +190,11 @@ pub fn evaluate(
     let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
 
     let mut dx = [0.0; N_STATES];
-    if mode == BodyMode::Free {
-        let pos_dot = c_eb.mul_vec(v_b);
-        let qd = q.derivative(w_b);
-        dx[POS..POS + 3].copy_from_slice(&pos_dot.to_array());
-        dx[VEL..VEL + 3].copy_from_slice(&vdot_b.to_array());
-        dx[RATE..RATE + 3].copy_from_slice(&wdot_b.to_array());
-        dx[QUAT..QUAT + 4].copy_from_slice(&[qd.w, qd.x, qd.y, qd.z]);
-    }
-    dx[AZIMUTH] = omega;
+    frame.kinematics(p, x, mode, vdot_b, wdot_b, &mut dx);
     for k in 0..N_LAGGED {
         dx[LAGGED + k] = (target[k] - lagged[k]) / tau;
     }
     dx[INFLOW] = (qs.induced_inflow - lam_i) / tau;
-    let (f0, f1) = p
-        .yaw_filter
-        .derivative(x[YAW_FILTER], x[YAW_FILTER + 1], w_b.z.to_degrees());
-    dx[YAW_FILTER] = f0;
-    dx[YAW_FILTER + 1] = f1;
 
     if let Some(o) = out {
         let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
