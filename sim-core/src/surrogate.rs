@@ -48,23 +48,16 @@ fn targets(l: &crate::rotor_model::HubLoads) -> [f64; N_LAGGED] {
     ]
 }
 
-/// The query a state and swashplate put to the surrogate.
-fn query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
-    let rot = &p.rotor;
-    let c_eb = st.quat().earth_from_body();
-    let c_sb = &rot.shaft_from_body;
-    let wind_s = c_sb.mul_vec(c_eb.tmul_vec(p.wind_ned));
-    let v_s = c_sb.mul_vec(st.vec3(VEL));
-    let w_s = c_sb.mul_vec(st.vec3(RATE));
-    let r_hub = c_sb.mul_vec(rot.hub);
-    let swash = p.rigging.apply(p.rigging.clamp(p.trim + *pilot));
+/// The query a state and swashplate put to the surrogate, from the frame
+/// the evaluation has already computed.
+fn query(f: &FlightFrame, azimuth: f64) -> HubQuery {
     HubQuery {
-        hub_air_velocity: v_s + w_s.cross(r_hub) - wind_s,
-        rates: w_s,
-        collective: swash.collective,
-        a1s: swash.a1s,
-        b1s: swash.b1s,
-        azimuth: st.x[AZIMUTH],
+        hub_air_velocity: f.v_s + f.w_s.cross(f.r_hub) - f.wind_s,
+        rates: f.w_s,
+        collective: f.swash.collective,
+        a1s: f.swash.a1s,
+        b1s: f.swash.b1s,
+        azimuth,
         hub_acceleration: Vec3::ZERO,
         angular_acceleration: Vec3::ZERO,
     }
@@ -73,7 +66,7 @@ fn query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
 /// Put the lagged loads and inflow of `st` at their quasi-static values for
 /// pilot input `pilot`, unaccelerated (a start with the rotor settled).
 pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurrogate) {
-    let qs = s.loads(&query(p, st, pilot));
+    let qs = s.loads(&query(&FlightFrame::of(p, st, pilot), st.x[AZIMUTH]));
     st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs));
     st.x[INFLOW] = qs.induced_inflow;
     for k in 1..crate::inflow::MAX_INFLOW_STATES {
@@ -117,7 +110,7 @@ pub fn evaluate(
 
     // The rotor as the body feels it now: the lagged loads (state), plus
     // the N/rev part, which does not lag.
-    let mut qy = query(p, st, pilot);
+    let mut qy = query(&frame, x[AZIMUTH]);
     let (f_nrev, m_nrev) = s.vibration(&qy);
     let tau = s.load_lag();
     let lagged: [f64; N_LAGGED] = std::array::from_fn(|k| x[LAGGED + k]);
