@@ -40,8 +40,8 @@ fn bench_lookup(c: &mut Criterion) {
     c.bench_function("map_loads", |b| {
         b.iter(|| black_box(map.loads(black_box(&q))))
     });
-    c.bench_function("map_vibration", |b| {
-        b.iter(|| black_box(map.vibration(black_box(&q))))
+    c.bench_function("map_answer", |b| {
+        b.iter(|| black_box(map.answer(black_box(&q))))
     });
     let mut pm = p.clone();
     pm.rotor_model = sim_core::Rotor::surrogate(&pm, map.clone());

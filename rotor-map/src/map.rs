@@ -4,7 +4,7 @@
 use crate::grid::{locate, Axes};
 use crate::layout::*;
 use serde::{Deserialize, Serialize};
-use sim_core::rotor_model::{HubLoads, HubQuery, RotorSurrogate};
+use sim_core::rotor_model::{HubAnswer, HubLoads, HubQuery, RotorSurrogate};
 use sim_core::vec3::Vec3;
 
 /// What a map was built from and under which conditions.
@@ -127,9 +127,14 @@ impl RotorMap {
     /// f ≈ lerp − t(1 − t) h²/2 · f″ on each axis.
     pub fn interpolate(&self, x: [f64; 4]) -> [f64; K] {
         let ax = &self.header.axes;
-        let cells: [(usize, f64); 4] = std::array::from_fn(|d| locate(ax.all()[d], x[d]));
+        self.interpolate_cells(&std::array::from_fn(|d| locate(ax.all()[d], x[d])))
+    }
+
+    /// [`RotorMap::interpolate`] at a located point.
+    fn interpolate_cells(&self, cells: &[(usize, f64); 4]) -> [f64; K] {
+        let ax = &self.header.axes;
         let mut out = [0.0; KX];
-        self.accumulate(&cells, 0..KX, &mut out);
+        self.accumulate(cells, 0..KX, &mut out);
         for d in 0..4 {
             let (i, t) = cells[d];
             let b = ax.all()[d];
@@ -149,6 +154,8 @@ impl RotorMap {
         range: std::ops::Range<usize>,
         out: &mut [f64],
     ) {
+        let mut weights = [0.0; 16];
+        let mut starts = [0usize; 16];
         for corner in 0..16 {
             let mut w = 1.0;
             let mut ix = [0usize; 4];
@@ -162,14 +169,17 @@ impl RotorMap {
                     w *= 1.0 - t;
                 }
             }
-            if w == 0.0 {
-                continue;
-            }
-            let v = &self.node(ix[0], ix[1], ix[2], ix[3])[range.clone()];
-            for (o, &vk) in out[range.clone()].iter_mut().zip(v) {
-                *o += w * vk;
-            }
+            weights[corner] = w;
+            starts[corner] = self.header.axes.index(ix[0], ix[1], ix[2], ix[3]) * KX + range.start;
         }
+        let out = &mut out[range.clone()];
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { weighted_sum_avx2(&self.table, &starts, &weights, out) };
+            return;
+        }
+        weighted_sum(&self.table, &starts, &weights, out);
     }
 
     /// Where a query sits on the axes, and its wind-axis frame.
@@ -197,9 +207,31 @@ impl RotorMap {
             s,
             a_w,
             cells: std::array::from_fn(|d| locate(ax.all()[d], x[d])),
-            x,
         }
     }
+}
+
+/// out += Σ_c w_c · table[start_c ..], corner by corner. The same
+/// multiplies and adds in the same order whatever the vector width, so the
+/// AVX2 build gives bit-identical answers.
+#[inline(always)]
+fn weighted_sum(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
+    let n = out.len();
+    for (&s, &w) in starts.iter().zip(weights) {
+        if w == 0.0 {
+            continue;
+        }
+        for (o, &v) in out.iter_mut().zip(&table[s..s + n]) {
+            *o += w * v;
+        }
+    }
+}
+
+/// [`weighted_sum`] compiled for AVX2 (four values per instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn weighted_sum_avx2(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
+    weighted_sum(table, starts, weights, out)
 }
 
 /// A query in the map's terms.
@@ -207,7 +239,6 @@ struct Frame {
     c: f64,
     s: f64,
     a_w: f64,
-    x: [f64; 4],
     cells: [(usize, f64); 4],
 }
 
@@ -216,6 +247,20 @@ impl Frame {
     fn back(&self, x: f64, y: f64, z: f64) -> Vec3 {
         let (a, b) = turn(x, y, self.c, self.s);
         Vec3::new(a, b, z)
+    }
+    /// Hub loads (no N/rev part) from NQ values in wind axes.
+    fn loads(&self, v: &[f64; NQ]) -> HubLoads {
+        let (a1, b1) = turn(v[10], v[11], self.c, self.s);
+        HubLoads {
+            force: self.back(v[0], v[1], v[2]),
+            moment: self.back(v[3], v[4], v[5]),
+            thrust: v[6],
+            aero_torque: v[7],
+            shaft_torque: v[8],
+            tpp: [v[9], a1, b1],
+            induced_inflow: v[12],
+            ..HubLoads::default()
+        }
     }
     /// cos and sin of N times the blade azimuth from the wind.
     fn nrev(&self, blades: usize, azimuth: f64) -> (f64, f64) {
@@ -246,33 +291,13 @@ impl RotorSurrogate for RotorMap {
         self.header.load_lag_s
     }
 
-    fn vibration(&self, q: &HubQuery) -> (Vec3, Vec3) {
+    fn answer(&self, q: &HubQuery) -> HubAnswer {
         let f = self.frame(q);
-        let mut out = [0.0; KX];
-        self.accumulate(&f.cells, NREV_COS..SENS, &mut out);
-        let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
-        let v: [f64; NLOADS] =
-            std::array::from_fn(|i| out[NREV_COS + i] * cn + out[NREV_SIN + i] * sn);
-        (f.back(v[0], v[1], v[2]), f.back(v[3], v[4], v[5]))
-    }
-
-    fn loads(&self, q: &HubQuery) -> HubLoads {
-        let f = self.frame(q);
-        let t = self.interpolate(f.x);
+        let t = self.interpolate_cells(&f.cells);
         let (c, s) = (f.c, f.s);
         let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
-        let w = q.angular_acceleration;
-        let (pd_w, qd_w) = turn(w.x, w.y, c, -s);
-        let d = [
-            f.a_w,
-            p_w,
-            q_w,
-            q.rates.z,
-            pd_w,
-            qd_w,
-            w.z,
-            q.hub_acceleration.z,
-        ];
+        // The motion's sensitivities, in wind axes.
+        let d = [f.a_w, p_w, q_w, q.rates.z];
         let val: [f64; NQ] = std::array::from_fn(|i| {
             t[i] + (0..d.len())
                 .map(|j| t[SENS + j * NQ + i] * d[j])
@@ -281,17 +306,23 @@ impl RotorSurrogate for RotorMap {
         let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
         let nrev: [f64; NLOADS] =
             std::array::from_fn(|i| t[NREV_COS + i] * cn + t[NREV_SIN + i] * sn);
-        let (a1, b1) = turn(val[10], val[11], c, s);
-        HubLoads {
-            force: f.back(val[0], val[1], val[2]),
-            moment: f.back(val[3], val[4], val[5]),
-            force_nrev: f.back(nrev[0], nrev[1], nrev[2]),
-            moment_nrev: f.back(nrev[3], nrev[4], nrev[5]),
-            thrust: val[6],
-            aero_torque: val[7],
-            shaft_torque: val[8],
-            tpp: [val[9], a1, b1],
-            induced_inflow: val[12],
+        let mut unaccelerated = f.loads(&val);
+        unaccelerated.force_nrev = f.back(nrev[0], nrev[1], nrev[2]);
+        unaccelerated.moment_nrev = f.back(nrev[3], nrev[4], nrev[5]);
+        // The acceleration sensitivities are tabulated for ṗ, q̇ in wind
+        // axes, ṙ and the vertical hub acceleration: turned to shaft axes,
+        // ω̇x = (c, −s)·(ṗ_w, q̇_w) and ω̇y = (s, c)·(ṗ_w, q̇_w).
+        let sens = |j: usize| -> [f64; NQ] { std::array::from_fn(|i| t[SENS + j * NQ + i]) };
+        let (pd, qd, rd, az) = (sens(4), sens(5), sens(6), sens(7));
+        let mix = |a: f64, b: f64| -> [f64; NQ] { std::array::from_fn(|i| a * pd[i] + b * qd[i]) };
+        let mut per_acceleration = [HubLoads::default(); 6];
+        per_acceleration[2] = f.loads(&az);
+        per_acceleration[3] = f.loads(&mix(c, -s));
+        per_acceleration[4] = f.loads(&mix(s, c));
+        per_acceleration[5] = f.loads(&rd);
+        HubAnswer {
+            unaccelerated,
+            per_acceleration,
         }
     }
 }

@@ -130,6 +130,16 @@ pub(crate) fn skew(c: Vec3) -> Mat3 {
 /// Solve `a x = b` for symmetric positive-definite `a` (leading n×n) in
 /// place by Cholesky. Returns false if `a` is not positive definite.
 pub(crate) fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) -> bool {
+    if !cholesky(a, n) {
+        return false;
+    }
+    substitute(a, b, n);
+    true
+}
+
+/// Factor `a = L Lᵀ` in place (L in the lower triangle, leading n×n).
+/// Returns false if `a` is not positive definite.
+pub(crate) fn cholesky(a: &mut [[f64; NC]; NC], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j][j];
         for k in 0..j {
@@ -148,21 +158,25 @@ pub(crate) fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) ->
             a[i][j] = s / d;
         }
     }
+    true
+}
+
+/// Solve `L Lᵀ x = b` in place for a factor from [`cholesky`].
+pub(crate) fn substitute(l: &[[f64; NC]; NC], b: &mut [f64; NC], n: usize) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
-            s -= a[i][k] * b[k];
+            s -= l[i][k] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
-            s -= a[k][i] * b[k];
+            s -= l[k][i] * b[k];
         }
-        b[i] = s / a[i][i];
+        b[i] = s / l[i][i];
     }
-    true
 }
 
 /// Core accelerations (V̇, ω̇ in shaft axes, and Ω̇ when free) after
@@ -299,8 +313,8 @@ pub fn evaluate(
     mode: BodyMode,
     out: Option<&mut Outputs>,
 ) -> [f64; N_STATES] {
-    if let Rotor::Surrogate { surrogate, rigid } = &p.rotor_model {
-        return crate::surrogate::evaluate(p, st, pilot, mode, out, surrogate.as_ref(), rigid);
+    if let Rotor::Surrogate { surrogate, body } = &p.rotor_model {
+        return crate::surrogate::evaluate(p, st, pilot, mode, out, surrogate.as_ref(), body);
     }
     let x = &st.x;
     let rot = &p.rotor;

@@ -55,5 +55,5 @@ pub use dynamics::{BodyMode, Outputs};
 pub use error::{ConfigError, StepError, TableError};
 pub use model::{Model, Snapshot};
 pub use params::{Drivetrain, Params, Physics};
-pub use rotor_model::{HubLoads, HubQuery, Rotor, RotorSurrogate};
+pub use rotor_model::{HubAnswer, HubLoads, HubQuery, Rotor, RotorSurrogate};
 pub use state::StateVector;

@@ -1,7 +1,14 @@
-//! The model: parameters, state and a fixed-step RK4 integrator.
+//! The model: parameters, state and a fixed-step integrator.
 //!
-//! `step` is a pure function of (parameters, state, inputs): no clock, no
-//! IO. Freeze, snapshot and restore give the thesis's saveic/restoreic.
+//! `step` is a pure function of (parameters, state, inputs, and for a
+//! surrogate rotor the last derivative): no clock, no IO. Freeze, snapshot
+//! and restore give the thesis's saveic/restoreic.
+//!
+//! The blade-element rotor steps by classical RK4: its blades flap at
+//! about once per revolution and the step is 1/24 of one. A surrogate
+//! rotor has no blade states; its fastest motion is the load lag (τ ≈ 8
+//! steps), so it steps by second-order Adams–Bashforth, one evaluation per
+//! step instead of four (see docs/ROTOR_MAP.md, "Integration").
 
 use crate::config;
 use crate::controls::Stick;
@@ -39,6 +46,7 @@ pub struct Snapshot {
     state: StateVector,
     frame: u64,
     trim: Stick,
+    history: Option<[f64; N_STATES]>,
 }
 
 /// One helicopter model.
@@ -51,6 +59,10 @@ pub struct Model {
     mode: BodyMode,
     envelope: Envelope,
     last_input: Stick,
+    /// The derivative at the start of the last step (Adams–Bashforth
+    /// history, surrogate rotors only). `None` after the state was set: the
+    /// next step is then a forward-Euler start.
+    history: Option<[f64; N_STATES]>,
 }
 
 impl Model {
@@ -69,6 +81,7 @@ impl Model {
             mode: BodyMode::Free,
             envelope: Envelope::default(),
             last_input: Stick::default(),
+            history: None,
         }
     }
 
@@ -78,6 +91,7 @@ impl Model {
     /// Change parameters (for tests and analysis). The step size follows
     /// `steps_per_rev`.
     pub fn params_mut(&mut self) -> &mut Params {
+        self.history = None;
         &mut self.params
     }
     pub fn state(&self) -> &StateVector {
@@ -85,6 +99,7 @@ impl Model {
     }
     pub fn set_state(&mut self, s: StateVector) {
         self.state = s;
+        self.history = None;
     }
     pub fn frame(&self) -> u64 {
         self.frame
@@ -97,6 +112,7 @@ impl Model {
     }
     pub fn set_body_mode(&mut self, m: BodyMode) {
         self.mode = m;
+        self.history = None;
     }
     pub fn body_mode(&self) -> BodyMode {
         self.mode
@@ -128,12 +144,14 @@ impl Model {
             state: self.state,
             frame: self.frame,
             trim: self.params.trim,
+            history: self.history,
         }
     }
     pub fn restore(&mut self, s: &Snapshot) {
         self.state = s.state;
         self.frame = s.frame;
         self.params.trim = s.trim;
+        self.history = s.history;
     }
 
     /// Advance one fixed step with pilot input `u` (inches added to trim).
@@ -145,13 +163,26 @@ impl Model {
             return Ok(());
         }
         let dt = self.params.dt();
-        let next = rk4(&self.params, &self.state, u, self.mode, dt);
+        let (next, history) = if self.params.rotor_model.is_blade_element() {
+            (rk4(&self.params, &self.state, u, self.mode, dt), None)
+        } else {
+            let (next, f) = ab2(
+                &self.params,
+                &self.state,
+                self.history.as_ref(),
+                u,
+                self.mode,
+                dt,
+            );
+            (next, Some(f))
+        };
         let next = StateVector {
             time: (self.frame + 1) as f64 * dt,
             ..normalise(next)
         };
         check_envelope(&self.params, &next, &self.envelope)?;
         self.state = next;
+        self.history = history;
         self.frame += 1;
         self.last_input = *u;
         Ok(())
@@ -196,6 +227,36 @@ pub fn rk4(p: &Params, s: &StateVector, u: &Stick, mode: BodyMode, dt: f64) -> S
         out.x[i] = s.x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
     out
+}
+
+/// One second-order Adams–Bashforth step, x' = x + dt (3/2 f(x) − 1/2 f₋₁),
+/// from the derivative `previous` at the start of the last step (forward
+/// Euler without one). Returns the new state and f(x), the next step's
+/// history. Stable for real eigenvalues with |λ| dt < 1; a surrogate
+/// model's fastest is the load lag, dt/τ ≈ 0.12.
+pub fn ab2(
+    p: &Params,
+    s: &StateVector,
+    previous: Option<&[f64; N_STATES]>,
+    u: &Stick,
+    mode: BodyMode,
+    dt: f64,
+) -> (StateVector, [f64; N_STATES]) {
+    let f = evaluate(p, s, u, mode, None);
+    let mut out = *s;
+    match previous {
+        Some(g) => {
+            for i in 0..N_STATES {
+                out.x[i] = s.x[i] + dt * (1.5 * f[i] - 0.5 * g[i]);
+            }
+        }
+        None => {
+            for i in 0..N_STATES {
+                out.x[i] = s.x[i] + dt * f[i];
+            }
+        }
+    }
+    (out, f)
 }
 
 fn normalise(mut s: StateVector) -> StateVector {

@@ -11,6 +11,7 @@
 //! [`RotorSurrogate`]; everything else in sim-core takes a [`Rotor`].
 
 use crate::params::Params;
+use crate::surrogate::SurrogateBody;
 use crate::vec3::Vec3;
 use std::sync::Arc;
 
@@ -60,18 +61,64 @@ pub struct HubLoads {
     pub induced_inflow: f64,
 }
 
+impl HubLoads {
+    /// `self + k·d`, field by field (the answer is linear in the hub's
+    /// accelerations; see [`HubAnswer`]).
+    pub fn plus_scaled(&self, d: &HubLoads, k: f64) -> HubLoads {
+        let v = |a: Vec3, b: Vec3| a + b * k;
+        HubLoads {
+            force: v(self.force, d.force),
+            moment: v(self.moment, d.moment),
+            force_nrev: v(self.force_nrev, d.force_nrev),
+            moment_nrev: v(self.moment_nrev, d.moment_nrev),
+            thrust: self.thrust + k * d.thrust,
+            aero_torque: self.aero_torque + k * d.aero_torque,
+            shaft_torque: self.shaft_torque + k * d.shaft_torque,
+            tpp: std::array::from_fn(|i| self.tpp[i] + k * d.tpp[i]),
+            induced_inflow: self.induced_inflow + k * d.induced_inflow,
+        }
+    }
+}
+
+/// A surrogate's answer with the hub's accelerations left open. The
+/// equations of motion need the N/rev loads before they can solve for the
+/// accelerations, and the quasi-static loads only after; one answer serves
+/// both, so a map is looked up once per evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HubAnswer {
+    /// The loads for the query's motion and swashplate, unaccelerated.
+    pub unaccelerated: HubLoads,
+    /// Their change per unit hub acceleration along x, y, z (ft/s²), then
+    /// per unit angular acceleration about x, y, z (rad/s²), shaft axes.
+    pub per_acceleration: [HubLoads; 6],
+}
+
+impl HubAnswer {
+    /// The loads with the hub accelerating at `hub` (ft/s²) and `angular`
+    /// (rad/s²).
+    pub fn accelerated(&self, hub: Vec3, angular: Vec3) -> HubLoads {
+        let a = [hub.x, hub.y, hub.z, angular.x, angular.y, angular.z];
+        let mut l = self.unaccelerated;
+        for (d, k) in self.per_acceleration.iter().zip(a) {
+            if k != 0.0 {
+                l = l.plus_scaled(d, k);
+            }
+        }
+        l
+    }
+}
+
 /// A rotor that answers with hub loads instead of blade states.
 pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     /// One line for people: what it is and where it came from.
     fn describe(&self) -> String;
-    /// Quasi-static hub loads for the query.
-    fn loads(&self, q: &HubQuery) -> HubLoads;
-    /// Only the N/rev part of the hub force and moment (what
-    /// [`HubLoads::force_nrev`] and [`HubLoads::moment_nrev`] hold), when
-    /// it can be had for less than the whole answer.
-    fn vibration(&self, q: &HubQuery) -> (Vec3, Vec3) {
-        let l = self.loads(q);
-        (l.force_nrev, l.moment_nrev)
+    /// Quasi-static hub loads for the query's motion and swashplate, with
+    /// the accelerations left open (the query's are ignored).
+    fn answer(&self, q: &HubQuery) -> HubAnswer;
+    /// Quasi-static hub loads for the query, accelerations included.
+    fn loads(&self, q: &HubQuery) -> HubLoads {
+        self.answer(q)
+            .accelerated(q.hub_acceleration, q.angular_acceleration)
     }
     /// Time constant (s) with which the hub loads follow their quasi-static
     /// value: the blades' flap response, 16/(γΩ).
@@ -162,19 +209,21 @@ pub enum Rotor {
     /// reference model.
     #[default]
     BladeElement,
-    /// A surrogate answering with hub loads, and the blades as a rigid body.
+    /// A surrogate answering with hub loads, and the body it flies (the
+    /// fuselage and the blades' apparent mass).
     Surrogate {
         surrogate: Arc<dyn RotorSurrogate>,
-        rigid: Box<BladeInertia>,
+        body: Box<SurrogateBody>,
     },
 }
 
 impl Rotor {
-    /// A surrogate rotor for the vehicle `p`.
+    /// A surrogate rotor for the vehicle `p`. The body's inertia is taken
+    /// from `p` now: install the surrogate after changing masses.
     pub fn surrogate(p: &Params, surrogate: Arc<dyn RotorSurrogate>) -> Rotor {
         Rotor::Surrogate {
             surrogate,
-            rigid: Box::new(BladeInertia::of(p)),
+            body: Box::new(SurrogateBody::of(p)),
         }
     }
     pub fn is_blade_element(&self) -> bool {

@@ -12,11 +12,11 @@
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
-use crate::dynamics::{put3, solve_spd, BodyMode, FlightFrame, Outputs, NC};
+use crate::dynamics::{cholesky, put3, substitute, BodyMode, FlightFrame, Outputs, NC};
 use crate::params::Params;
 use crate::rotor_model::{BladeInertia, HubQuery, RotorSurrogate};
 use crate::state::*;
-use crate::vec3::Vec3;
+use crate::vec3::{Mat3, Vec3};
 
 /// First state slot of the lagged hub loads (the blade slots, unused here).
 pub const LAGGED: usize = BLADES;
@@ -46,6 +46,55 @@ fn targets(l: &crate::rotor_model::HubLoads) -> [f64; N_LAGGED] {
         l.tpp[1],
         l.tpp[2],
     ]
+}
+
+/// The body a surrogate rotor flies: the fuselage and the blades' rigid
+/// and apparent mass. None of it changes in flight, so the 6×6 mass matrix
+/// is formed and factored once, when the surrogate is installed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurrogateBody {
+    pub blades: BladeInertia,
+    /// Fuselage inertia about the cg in shaft axes (slug·ft²).
+    pub fuselage_inertia: Mat3,
+    /// Fuselage plus blades (slug).
+    pub mass: f64,
+    /// Cholesky factor of the mass matrix over (V, ω) in shaft axes, or
+    /// `None` if it is not positive definite (bad inertia data).
+    factor: Option<[[f64; NC]; NC]>,
+}
+
+impl SurrogateBody {
+    pub fn of(p: &Params) -> SurrogateBody {
+        let blades = BladeInertia::of(p);
+        let c_sb = &p.rotor.shaft_from_body;
+        let i_f = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
+        let mut a = [[0.0; NC]; NC];
+        for r in 0..6 {
+            a[r][..6].copy_from_slice(&blades.mass_matrix[r]);
+        }
+        for k in 0..3 {
+            a[k][k] += p.fuselage_mass;
+        }
+        put3(&mut a, 3, 3, &i_f);
+        SurrogateBody {
+            blades,
+            fuselage_inertia: i_f,
+            mass: p.fuselage_mass + blades.mass,
+            factor: cholesky(&mut a, 6).then_some(a),
+        }
+    }
+
+    /// Accelerations (V̇, ω̇ in shaft axes) for generalised forces `rc`;
+    /// NaN if the mass matrix could not be factored.
+    fn accelerations(&self, mut rc: [f64; NC]) -> [f64; NC] {
+        match &self.factor {
+            Some(l) => {
+                substitute(l, &mut rc, 6);
+                rc
+            }
+            None => [f64::NAN; NC],
+        }
+    }
 }
 
 /// The query a state and swashplate put to the surrogate, from the frame
@@ -86,7 +135,7 @@ pub fn evaluate(
     mode: BodyMode,
     out: Option<&mut Outputs>,
     s: &dyn RotorSurrogate,
-    rigid: &BladeInertia,
+    body: &SurrogateBody,
 ) -> [f64; N_STATES] {
     let x = &st.x;
     let rot = &p.rotor;
@@ -109,16 +158,20 @@ pub fn evaluate(
     let c_sb = &rot.shaft_from_body;
 
     // The rotor as the body feels it now: the lagged loads (state), plus
-    // the N/rev part, which does not lag.
-    let mut qy = query(&frame, x[AZIMUTH]);
-    let (f_nrev, m_nrev) = s.vibration(&qy);
+    // the N/rev part, which does not lag. One answer, its accelerations
+    // applied once they are known.
+    let answer = s.answer(&query(&frame, x[AZIMUTH]));
+    let (f_nrev, m_nrev) = (
+        answer.unaccelerated.force_nrev,
+        answer.unaccelerated.moment_nrev,
+    );
     let tau = s.load_lag();
     let lagged: [f64; N_LAGGED] = std::array::from_fn(|k| x[LAGGED + k]);
     let lam_i = x[INFLOW];
     let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + f_nrev;
     let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + m_nrev;
     let tpp = [lagged[TPP], lagged[TPP + 1], lagged[TPP + 2]];
-    let v_air = qy.hub_air_velocity;
+    let v_air = v_s + w_s.cross(r_hub) - frame.wind_s;
     let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
     let mu_z = v_air.z / tip_speed;
     let wake_skew = mu.atan2(mu_z + lam_i);
@@ -144,20 +197,11 @@ pub fn evaluate(
 
     // Fuselage plus rigid rotor about the cg (shaft axes). The rotor's
     // velocity-product terms are in the surrogate's loads.
-    let i_f = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
-    let mass = p.fuselage_mass + rigid.mass;
-    let mut a = [[0.0; NC]; NC];
-    for r in 0..6 {
-        a[r][..6].copy_from_slice(&rigid.mass_matrix[r]);
-    }
-    for k in 0..3 {
-        a[k][k] += p.fuselage_mass;
-    }
-    put3(&mut a, 3, 3, &i_f);
+    let i_f = &body.fuselage_inertia;
     let f_af = c_sb.mul_vec(af.force);
     let m_af = c_sb.mul_vec(af.moment);
-    let fv = g_s * mass + f_af + hub_f - w_s.cross(v_s) * p.fuselage_mass;
-    let fw = m_af + hub_m + r_hub.cross(hub_f) + rigid.first_moment.cross(g_s)
+    let fv = g_s * body.mass + f_af + hub_f - w_s.cross(v_s) * p.fuselage_mass;
+    let fw = m_af + hub_m + r_hub.cross(hub_f) + body.blades.first_moment.cross(g_s)
         - w_s.cross(i_f.mul_vec(w_s));
     let mut rc = [0.0; NC];
     rc[..3].copy_from_slice(&fv.to_array());
@@ -169,15 +213,15 @@ pub fn evaluate(
             c[..6].copy_from_slice(&acc);
             c
         }
-        _ if solve_spd(&mut a, &mut rc, 6) => rc,
-        _ => [f64::NAN; NC],
+        _ => body.accelerations(rc),
     };
     // The quasi-static loads the lagged ones follow, for this motion and
     // this acceleration (which the lagged loads produced: no loop).
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
-    qy.hub_acceleration = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
-    qy.angular_acceleration = wdot_s;
-    let qs = s.loads(&qy);
+    let qs = answer.accelerated(
+        Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub),
+        wdot_s,
+    );
     let target = targets(&qs);
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
     let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
