@@ -80,6 +80,10 @@ fn main() -> Result<()> {
                 std::process::exit(1);
             }
         }
+        Command::RotorMap(rotor_map::RotorMapCommand::Probe(a)) => {
+            let r = rotorlab::commands::rotor_probe::run(&a)?;
+            print!("{}", r.table(a.threshold_pct));
+        }
         Command::RotorMap(rotor_map::RotorMapCommand::Info(a)) => {
             println!("{}", rotor_map::info(&a)?);
         }

@@ -14,7 +14,7 @@
 use crate::error::MapError;
 use crate::grid::{Axes, Resolution};
 use crate::layout::*;
-use crate::map::{Header, RotorMap};
+use crate::map::{Header, RotorMap, WindFrame};
 use sim_core::controls::AxisRig;
 use sim_core::state::{blade, StateVector, AZIMUTH, RATE, VEL};
 use sim_core::vec3::Vec3;
@@ -328,7 +328,8 @@ pub fn build(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RotorMap, MapError> {
     let rig = Rig::new(p)?;
-    let axes = Axes::for_vehicle(p, resolution);
+    let line = trim_line(p, resolution);
+    let axes = Axes::sheared(p, resolution, &line);
     let total = resolution.nodes();
     let per_slice = total / resolution.mu;
     let next = AtomicUsize::new(0);
@@ -400,6 +401,64 @@ pub fn build(
     Ok(RotorMap::new(header, data))
 }
 
+/// The vehicle's level-flight trim line on the map's coordinates (μ, μz,
+/// θ0, B1s_w), from the blade-element trims at the airspeeds of the μ
+/// nodes, each continued from the last; it ends at the first speed that
+/// does not trim. The grid is sheared along it ([`Axes::sheared`]).
+pub fn trim_line(p: &Params, r: &Resolution) -> Vec<[f64; 4]> {
+    use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, KT_TO_FPS};
+    let tip = p.rotor.nominal_speed * p.rotor.radius;
+    let opts = TrimOptions::default();
+    let mut prev = None;
+    let mut line: Vec<[f64; 4]> = Vec::new();
+    for mu in Axes::for_vehicle(p, r).mu {
+        let cond = TrimCondition::level(mu * tip / KT_TO_FPS, p.initial.altitude);
+        let Ok(t) = trim(p, &cond, prev.as_ref(), &opts) else {
+            break;
+        };
+        if !t.converged {
+            break;
+        }
+        let m = trimmed_model(p, &t);
+        let q = sim_core::surrogate::hub_query(m.params(), m.state(), &Stick::default());
+        let x = WindFrame::of(&q, tip).x;
+        if line.last().is_none_or(|l| x[0] > l[0]) {
+            line.push(x);
+        }
+        prev = Some(t);
+    }
+    line
+}
+
+/// The K values a node at map coordinates `x` (μ, μz, θ0, B1s_w) would
+/// hold, solved from cold: what the map should answer between its nodes.
+/// For judging a map's interpolation ([`crate::RotorMap::interpolate`]).
+pub fn reference(p: &Params, x: [f64; 4]) -> Result<[f64; K], MapError> {
+    let rig = Rig::new(p)?;
+    let mut m = Model::new(rig.params.clone());
+    m.set_body_mode(BodyMode::Clamped);
+    let cold = *m.state();
+    let pt = Point {
+        mu: x[0],
+        mu_z: x[1],
+        collective: x[2],
+        a1s: 0.0,
+        b1s: x[3],
+        rates: Vec3::ZERO,
+        acc: [0.0; 4],
+    };
+    rig.node(&mut m, &cold, &pt, COLD_REVS)
+        .map(|(v, _)| v)
+        .map_err(|reason| MapError::BuildDiverged {
+            node: 0,
+            mu: x[0],
+            mu_z: x[1],
+            collective_deg: x[2].to_degrees(),
+            cyclic_deg: x[3].to_degrees(),
+            reason,
+        })
+}
+
 /// A built slice's values and how many of its nodes were filled.
 type Slice = (Vec<f64>, usize);
 
@@ -442,12 +501,13 @@ fn slice(
                 } else {
                     r.cyclic - 1 - ll
                 };
+                let x = axes.point(i, j, k, l);
                 let pt = Point {
-                    mu: axes.mu[i],
-                    mu_z: axes.mu_z[j],
-                    collective: axes.collective[k],
+                    mu: x[0],
+                    mu_z: x[1],
+                    collective: x[2],
                     a1s: 0.0,
-                    b1s: axes.cyclic[l],
+                    b1s: x[3],
                     rates: Vec3::ZERO,
                     acc: [0.0; 4],
                 };

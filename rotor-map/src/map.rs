@@ -1,7 +1,7 @@
 //! The map in memory and its evaluation: multilinear in the four axes,
 //! linear in the sensitivities, harmonic in azimuth.
 
-use crate::grid::{locate, Axes};
+use crate::grid::Axes;
 use crate::layout::*;
 use serde::{Deserialize, Serialize};
 use sim_core::rotor_model::{HubAnswer, HubLoads, HubQuery, RotorSurrogate};
@@ -126,8 +126,7 @@ impl RotorMap {
     /// averaged quantities corrected by their interpolated curvature,
     /// f ≈ lerp − t(1 − t) h²/2 · f″ on each axis.
     pub fn interpolate(&self, x: [f64; 4]) -> [f64; K] {
-        let ax = &self.header.axes;
-        self.interpolate_cells(&std::array::from_fn(|d| locate(ax.all()[d], x[d])))
+        self.interpolate_cells(&self.header.axes.locate(x))
     }
 
     /// [`RotorMap::interpolate`] at a located point.
@@ -182,12 +181,38 @@ impl RotorMap {
         weighted_sum(&self.table, &starts, &weights, out);
     }
 
+    /// Where a query sits on the map's axes (μ, μz, θ0, B1s_w).
+    pub fn coordinates(&self, q: &HubQuery) -> [f64; 4] {
+        WindFrame::of(q, self.header.tip_speed_ft_s).x
+    }
+
     /// Where a query sits on the axes, and its wind-axis frame.
     fn frame(&self, q: &HubQuery) -> Frame {
-        let h = &self.header;
+        let w = WindFrame::of(q, self.header.tip_speed_ft_s);
+        Frame {
+            cells: self.header.axes.locate(w.x),
+            w,
+        }
+    }
+}
+
+/// A query in the hub-wind frame: the shaft axes turned about the shaft
+/// until the hub's in-plane airspeed lies along +x.
+#[derive(Debug, Clone, Copy)]
+pub struct WindFrame {
+    /// cos β, sin β of the wind's direction in the shaft plane.
+    pub c: f64,
+    pub s: f64,
+    /// Lateral cyclic in wind axes (a sensitivity, not an axis).
+    pub a_w: f64,
+    /// (μ, μz, θ0, B1s_w): the map's coordinates.
+    pub x: [f64; 4],
+}
+
+impl WindFrame {
+    pub fn of(q: &HubQuery, tip_speed: f64) -> WindFrame {
         let v = q.hub_air_velocity;
         let v_xy = (v.x * v.x + v.y * v.y).sqrt();
-        // Wind direction in the shaft plane: (c, s) = (cos β, sin β).
         let (c, s) = if v_xy > 1e-9 {
             (v.x / v_xy, v.y / v_xy)
         } else {
@@ -195,18 +220,11 @@ impl RotorMap {
         };
         // Shaft → wind axes is a turn by −β.
         let (a_w, b_w) = turn(q.a1s, q.b1s, c, -s);
-        let x = [
-            v_xy / h.tip_speed_ft_s,
-            v.z / h.tip_speed_ft_s,
-            q.collective,
-            b_w,
-        ];
-        let ax = &h.axes;
-        Frame {
+        WindFrame {
             c,
             s,
             a_w,
-            cells: std::array::from_fn(|d| locate(ax.all()[d], x[d])),
+            x: [v_xy / tip_speed, v.z / tip_speed, q.collective, b_w],
         }
     }
 }
@@ -236,21 +254,19 @@ fn weighted_sum_avx2(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], o
 
 /// A query in the map's terms.
 struct Frame {
-    c: f64,
-    s: f64,
-    a_w: f64,
+    w: WindFrame,
     cells: [(usize, f64); 4],
 }
 
 impl Frame {
     /// Wind-axis vector back to shaft axes.
     fn back(&self, x: f64, y: f64, z: f64) -> Vec3 {
-        let (a, b) = turn(x, y, self.c, self.s);
+        let (a, b) = turn(x, y, self.w.c, self.w.s);
         Vec3::new(a, b, z)
     }
     /// Hub loads (no N/rev part) from NQ values in wind axes.
     fn loads(&self, v: &[f64; NQ]) -> HubLoads {
-        let (a1, b1) = turn(v[10], v[11], self.c, self.s);
+        let (a1, b1) = turn(v[10], v[11], self.w.c, self.w.s);
         HubLoads {
             force: self.back(v[0], v[1], v[2]),
             moment: self.back(v[3], v[4], v[5]),
@@ -264,7 +280,7 @@ impl Frame {
     }
     /// cos and sin of N times the blade azimuth from the wind.
     fn nrev(&self, blades: usize, azimuth: f64) -> (f64, f64) {
-        let (sn, cn) = (blades as f64 * (azimuth - self.s.atan2(self.c))).sin_cos();
+        let (sn, cn) = (blades as f64 * (azimuth - self.w.s.atan2(self.w.c))).sin_cos();
         (cn, sn)
     }
 }
@@ -294,10 +310,10 @@ impl RotorSurrogate for RotorMap {
     fn answer(&self, q: &HubQuery) -> HubAnswer {
         let f = self.frame(q);
         let t = self.interpolate_cells(&f.cells);
-        let (c, s) = (f.c, f.s);
+        let (c, s) = (f.w.c, f.w.s);
         let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
         // The motion's sensitivities, in wind axes.
-        let d = [f.a_w, p_w, q_w, q.rates.z];
+        let d = [f.w.a_w, p_w, q_w, q.rates.z];
         let val: [f64; NQ] = std::array::from_fn(|i| {
             t[i] + (0..d.len())
                 .map(|j| t[SENS + j * NQ + i] * d[j])
@@ -339,6 +355,7 @@ mod tests {
             mu_z: vec![-0.05, 0.0, 0.02, 0.1],
             collective: vec![0.0, 0.1, 0.15, 0.3],
             cyclic: vec![-0.3, -0.1, 0.0, 0.05, 0.3],
+            shear: Vec::new(),
         };
         let r = axes.resolution();
         let mut data = Vec::new();

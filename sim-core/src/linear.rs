@@ -416,7 +416,7 @@ pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
 /// States kept and eliminated with a surrogate rotor: its lagged loads
 /// and inflow are eliminated (6-DOF) or all kept (0); unused slots dropped.
 pub fn surrogate_reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
-    let rotor: Vec<usize> = (10..10 + crate::surrogate::N_LAGGED)
+    let rotor: Vec<usize> = (10..10 + crate::surrogate::N_SLOTS)
         .chain([INFLOW_IX])
         .collect();
     match dof {

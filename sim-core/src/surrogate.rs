@@ -29,6 +29,13 @@ const THRUST: usize = 6;
 const AERO_TORQUE: usize = 7;
 const SHAFT_TORQUE: usize = 8;
 const TPP: usize = 9;
+/// The in-plane pairs that follow the cyclic flap modes (second order):
+/// hub moment (x, y) and tip-path-plane tilt (a1s, b1s).
+const CYCLIC_PAIRS: [usize; 2] = [M, TPP + 1];
+/// First state slot of those pairs' rates (2 per pair).
+pub const CYCLIC_RATES: usize = LAGGED + N_LAGGED;
+/// Blade slots a surrogate uses: lagged values and the pairs' rates.
+pub const N_SLOTS: usize = N_LAGGED + 2 * CYCLIC_PAIRS.len();
 
 /// The lagged quantities' quasi-static targets, in state order.
 fn targets(l: &crate::rotor_model::HubLoads) -> [f64; N_LAGGED] {
@@ -58,6 +65,9 @@ pub struct SurrogateBody {
     pub fuselage_inertia: Mat3,
     /// Fuselage plus blades (slug).
     pub mass: f64,
+    /// ν_β² − 1 = e S1 / S2: the flap frequency's excess over 1/rev that
+    /// the hinge offset gives (no flap spring).
+    pub flap_stiffness: f64,
     /// Cholesky factor of the mass matrix over (V, ω) in shaft axes, or
     /// `None` if it is not positive definite (bad inertia data).
     factor: Option<[[f64; NC]; NC]>,
@@ -80,6 +90,7 @@ impl SurrogateBody {
             blades,
             fuselage_inertia: i_f,
             mass: p.fuselage_mass + blades.mass,
+            flap_stiffness: p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2,
             factor: cholesky(&mut a, 6).then_some(a),
         }
     }
@@ -110,6 +121,11 @@ fn query(f: &FlightFrame, azimuth: f64) -> HubQuery {
         hub_acceleration: Vec3::ZERO,
         angular_acceleration: Vec3::ZERO,
     }
+}
+
+/// The query the state `st` with pilot input `pilot` puts to a surrogate.
+pub fn hub_query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
+    query(&FlightFrame::of(p, st, pilot), st.x[AZIMUTH])
 }
 
 /// Put the lagged loads and inflow of `st` at their quasi-static values for
@@ -230,6 +246,21 @@ pub fn evaluate(
     frame.kinematics(p, x, mode, vdot_b, wdot_b, &mut dx);
     for k in 0..N_LAGGED {
         dx[LAGGED + k] = (target[k] - lagged[k]) / tau;
+    }
+    // The in-plane pairs, w = x + i y, follow the cyclic flap modes of a
+    // rotor on hinges (docs/ROTOR_MAP.md, "Load dynamics"):
+    // ẅ + C ẇ + K w = K w_qs, C = γΩ/8 − 2iΩ, K = (ν²−1)Ω² − iγΩ²/8,
+    // with γΩ/8 = 2/τ. Their regressing mode decays at 1/τ like the other
+    // loads; the advancing one adds the delay of the first ~0.1 s.
+    let (cr, ci) = (2.0 / tau, -2.0 * omega);
+    let (kr, ki) = (body.flap_stiffness * omega * omega, -2.0 * omega / tau);
+    for (n, &k) in CYCLIC_PAIRS.iter().enumerate() {
+        let (a, b) = (x[CYCLIC_RATES + 2 * n], x[CYCLIC_RATES + 2 * n + 1]);
+        let (du, dv) = (target[k] - lagged[k], target[k + 1] - lagged[k + 1]);
+        dx[LAGGED + k] = a;
+        dx[LAGGED + k + 1] = b;
+        dx[CYCLIC_RATES + 2 * n] = kr * du - ki * dv - (cr * a - ci * b);
+        dx[CYCLIC_RATES + 2 * n + 1] = kr * dv + ki * du - (cr * b + ci * a);
     }
     dx[INFLOW] = (qs.induced_inflow - lam_i) / tau;
 

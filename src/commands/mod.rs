@@ -7,5 +7,6 @@ pub mod response;
 pub mod rotor;
 pub mod rotor_check;
 pub mod rotor_map;
+pub mod rotor_probe;
 pub mod sim;
 pub mod trim;

@@ -18,6 +18,10 @@ pub enum RotorMapCommand {
     /// Judge a map against the blade-element rotor by the FAA bands: trim
     /// sweep and the four standard responses.
     Check(crate::commands::rotor_check::CheckArgs),
+    /// Compare the map with the blade-element rotor between its nodes: at
+    /// a blade-element trim, every tabulated value, interpolated and
+    /// solved.
+    Probe(crate::commands::rotor_probe::ProbeArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]

@@ -1,0 +1,146 @@
+//! `rotorlab rotor-map probe`: the map between its nodes. At the
+//! blade-element trim of a given airspeed, solve the node the map would
+//! have there and set every tabulated value beside the map's interpolated
+//! one. Shows where the interpolation, not the nodes, is wrong.
+
+use crate::commands::rotor::{vehicle, RotorArgs};
+use anyhow::{Context, Result};
+use rotor_map::layout::{names, K, NQ, SENS};
+use serde::Serialize;
+use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions};
+use sim_core::Stick;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ProbeArgs {
+    /// The map to probe.
+    pub map: PathBuf,
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// Level-flight airspeed whose blade-element trim is probed (kt).
+    #[arg(long, default_value_t = 115.0)]
+    pub speed: f64,
+    /// List only values whose error exceeds this share of the largest
+    /// magnitude of the same quantity at the probe (%).
+    #[arg(long, default_value_t = 5.0)]
+    pub threshold_pct: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ProbeValue {
+    pub name: String,
+    pub map: f64,
+    pub blade_element: f64,
+    /// |map − blade-element| over the largest |value| of its family (the
+    /// same sensitivity over all 13 quantities, or the quantities
+    /// themselves), %.
+    pub error_pct: f64,
+    /// Smallest and largest value at the 16 corners of the cell: a wide
+    /// spread means the cell straddles a steep change (stall).
+    pub corner_min: f64,
+    pub corner_max: f64,
+    /// Which axis the corners differ most along (μ, μz, θ0, B1s).
+    pub steepest_axis: &'static str,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ProbeReport {
+    pub airspeed_kt: f64,
+    /// (μ, μz, θ0, B1s_w) of the trim on the map's axes.
+    pub coordinates: [f64; 4],
+    pub values: Vec<ProbeValue>,
+}
+
+pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
+    let be = vehicle(&a.config, &RotorArgs::default())?;
+    let text =
+        std::fs::read(&a.config).with_context(|| format!("cannot read {}", a.config.display()))?;
+    let map = rotor_map::file::read(&a.map)?;
+    map.check_config(&a.config, &rotor_map::file::sha256_hex(&text))?;
+    let cond = TrimCondition::level(a.speed, be.initial.altitude);
+    let t = trim(&be, &cond, None, &TrimOptions::default())
+        .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
+    let m = trimmed_model(&be, &t);
+    let q = sim_core::surrogate::hub_query(m.params(), m.state(), &Stick::default());
+    let x = map.coordinates(&q);
+    let interp = map.interpolate(x);
+    let reference = rotor_map::build::reference(&be, x)?;
+    let names = names();
+    // Families: the averaged quantities, the N/rev block, each sensitivity.
+    let family = |k: usize| {
+        if k < SENS {
+            0..SENS
+        } else {
+            let b = SENS + (k - SENS) / NQ * NQ;
+            b..b + NQ
+        }
+    };
+    let axes = &map.header.axes;
+    let cells = axes.locate(x);
+    let corner = |c: usize| -> &[f64] {
+        let ix: [usize; 4] = std::array::from_fn(|d| cells[d].0 + (c >> d & 1));
+        map.node(ix[0], ix[1], ix[2], ix[3])
+    };
+    let values = (0..K)
+        .map(|k| {
+            let scale = family(k).map(|j| reference[j].abs()).fold(1e-12, f64::max);
+            let at: Vec<f64> = (0..16).map(|c| corner(c)[k]).collect();
+            // Mean |difference| across the cell along each axis.
+            let spread = |d: usize| {
+                (0..16)
+                    .filter(|c| c >> d & 1 == 0)
+                    .map(|c| (at[c | 1 << d] - at[c]).abs())
+                    .sum::<f64>()
+            };
+            let steepest = (0..4)
+                .max_by(|&i, &j| spread(i).total_cmp(&spread(j)))
+                .unwrap_or(0);
+            ProbeValue {
+                name: names[k].clone(),
+                map: interp[k],
+                blade_element: reference[k],
+                error_pct: 100.0 * (interp[k] - reference[k]).abs() / scale,
+                corner_min: at.iter().copied().fold(f64::INFINITY, f64::min),
+                corner_max: at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                steepest_axis: ["μ", "μz", "θ0", "B1s"][steepest],
+            }
+        })
+        .collect();
+    Ok(ProbeReport {
+        airspeed_kt: a.speed,
+        coordinates: x,
+        values,
+    })
+}
+
+impl ProbeReport {
+    pub fn table(&self, threshold_pct: f64) -> String {
+        let x = self.coordinates;
+        let mut s = format!(
+            "blade-element trim at {} kt sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
+            self.airspeed_kt,
+            x[0],
+            x[1],
+            x[2].to_degrees(),
+            x[3].to_degrees(),
+            "value",
+            "map",
+            "blade-element",
+            "error %",
+            "cell corners"
+        );
+        for v in self.values.iter().filter(|v| v.error_pct > threshold_pct) {
+            s += &format!(
+                "{:<34} {:>12.4e} {:>13.4e} {:>7.1}  {:>11.4e} .. {:>11.4e} {}\n",
+                v.name,
+                v.map,
+                v.blade_element,
+                v.error_pct,
+                v.corner_min,
+                v.corner_max,
+                v.steepest_axis
+            );
+        }
+        s
+    }
+}
