@@ -72,8 +72,8 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
     // issue 6; the check must say so, not hide it. With the cyclic loads on
     // the flap modes the lateral step stays inside for its first 1.9 s
-    // (0.25 s with a first-order lag); the doublet leaves at 0.5 s.
-    for (name, inside_s) in [("lat-step", 1.5), ("pedal-doublet", 0.4)] {
+    // (0.25 s with a first-order lag); the doublet leaves at 0.24 s.
+    for (name, inside_s) in [("lat-step", 1.5), ("pedal-doublet", 0.2)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

@@ -52,8 +52,8 @@ struct Point {
     a1s: f64,
     b1s: f64,
     rates: Vec3,
-    /// ṗ, q̇, ṙ (rad/s²) and the hub's vertical acceleration (ft/s²).
-    acc: [f64; 4],
+    /// ṗ, q̇, ṙ (rad/s²) and the hub's acceleration x, y, z (ft/s²).
+    acc: [f64; 6],
 }
 
 /// The clamped blade-element rotor the map is built from.
@@ -118,8 +118,8 @@ impl Rig {
         });
         m.set_state(s);
         let wdot = Vec3::new(pt.acc[0], pt.acc[1], pt.acc[2]);
-        let a_hub = Vec3::new(0.0, 0.0, pt.acc[3]);
-        m.set_body_mode(if pt.acc == [0.0; 4] {
+        let a_hub = Vec3::new(pt.acc[3], pt.acc[4], pt.acc[5]);
+        m.set_body_mode(if pt.acc == [0.0; 6] {
             BodyMode::Clamped
         } else {
             let vdot = a_hub - wdot.cross(r_hub);
@@ -208,7 +208,17 @@ impl Rig {
             da,
             da,
             dh,
+            dh,
+            dh,
         ];
+        let short = |m: &mut Model, q: &Point| {
+            self.solve(m, &periodic, q, SENS_SETTLE_REVS, SENS_AVERAGE_REVS)
+                .map(|(mean, _)| mean)
+        };
+        // The blades answer the hub's accelerations linearly (inertia, and
+        // the flapping it drives), so those take one-sided differences from
+        // a base solved the same short way.
+        let base = short(m, pt)?;
         for (j, delta) in deltas.iter().enumerate() {
             let shift = |sign: f64| {
                 let mut q = *pt;
@@ -221,27 +231,19 @@ impl Rig {
                 }
                 q
             };
-            let (plus, _) = self.solve(
-                m,
-                &periodic,
-                &shift(1.0),
-                SENS_SETTLE_REVS,
-                SENS_AVERAGE_REVS,
-            )?;
-            let (minus, _) = self.solve(
-                m,
-                &periodic,
-                &shift(-1.0),
-                SENS_SETTLE_REVS,
-                SENS_AVERAGE_REVS,
-            )?;
+            let plus = short(m, &shift(1.0))?;
+            let (minus, span) = if j >= FIRST_ACCELERATION {
+                (base, *delta)
+            } else {
+                (short(m, &shift(-1.0))?, 2.0 * delta)
+            };
             for k in 0..NQ {
-                out[SENS + j * NQ + k] = (plus[k] - minus[k]) / (2.0 * delta);
+                out[SENS + j * NQ + k] = (plus[k] - minus[k]) / span;
             }
             // The hub loads include the apparent-mass reaction, which the
             // body applies itself: add it back (coordinates (a_hub, ω̇)).
-            if j >= 4 {
-                let col = [3, 4, 5, 2][j - 4];
+            if j >= FIRST_ACCELERATION {
+                let col = [3, 4, 5, 0, 1, 2][j - FIRST_ACCELERATION];
                 for k in 0..NLOADS {
                     out[SENS + j * NQ + k] += self.apparent[k][col];
                 }
@@ -445,7 +447,7 @@ pub fn reference(p: &Params, x: [f64; 4]) -> Result<[f64; K], MapError> {
         a1s: 0.0,
         b1s: x[3],
         rates: Vec3::ZERO,
-        acc: [0.0; 4],
+        acc: [0.0; 6],
     };
     rig.node(&mut m, &cold, &pt, COLD_REVS)
         .map(|(v, _)| v)
@@ -509,7 +511,7 @@ fn slice(
                     a1s: 0.0,
                     b1s: x[3],
                     rates: Vec3::ZERO,
-                    acc: [0.0; 4],
+                    acc: [0.0; 6],
                 };
                 let n = axes.index(i, j, k, l);
                 let local = n - axes.index(i, 0, 0, 0);

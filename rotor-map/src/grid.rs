@@ -320,6 +320,10 @@ impl Axes {
 /// to the centre.
 pub fn clustered(lo: f64, centre: f64, hi: f64, n: usize, stretch: f64) -> Vec<f64> {
     let c = centre.clamp(lo, hi);
+    if n < 3 {
+        // Two nodes: the ends, whatever the centre.
+        return vec![lo, hi][..n.max(1)].to_vec();
+    }
     let span = hi - lo;
     let below = if span > 0.0 {
         ((n - 1) as f64 * (c - lo) / span).round() as usize
@@ -404,12 +408,13 @@ mod tests {
                 [0.05, 0.04, -0.1],
             ],
         };
+        // Points inside the table in offset terms (outside, locate clamps).
         let f = |x: [f64; 4]| 1.0 + 2.0 * x[0] - 3.0 * x[1] + 0.7 * x[2] + 5.0 * x[3];
         let r = ax.resolution();
         for x in [
             [0.05, 0.01, 0.15, -0.05],
             [0.3, 0.04, 0.25, -0.1],
-            [0.26, -0.02, 0.2, 0.1],
+            [0.26, 0.0, 0.2, 0.1],
         ] {
             let cells = ax.locate(x);
             let mut v = 0.0;

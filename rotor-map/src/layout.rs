@@ -27,13 +27,18 @@ pub const NLOADS: usize = 6;
 pub const NREV_COS: usize = NQ;
 pub const NREV_SIN: usize = NQ + NLOADS;
 /// Sensitivities d/dA1s_w (per rad), d/dp_w, d/dq_w, d/dr (per rad/s),
-/// d/dṗ_w, d/dq̇_w, d/dṙ (per rad/s²) and d/da_z of the hub (per ft/s²),
-/// each a block of NQ. The acceleration ones are the blades' answer to an
-/// accelerating hub beyond their apparent mass, which the body carries.
+/// d/dṗ_w, d/dq̇_w, d/dṙ (per rad/s²) and d/da of the hub along x_w, y_w
+/// and z (per ft/s²), each a block of NQ. The acceleration ones are the
+/// blades' answer to an accelerating hub beyond their apparent mass, which
+/// the body carries. The in-plane ones matter in turning flight: a body
+/// turning at r while flying at V accelerates its hub by rV sideways, and
+/// the blades, hinged in lag, follow that through the lag hinge.
 pub const SENS: usize = NQ + 2 * NLOADS;
-pub const SENSITIVITIES: [&str; 8] = [
-    "a1s_w", "p_w", "q_w", "r", "pdot_w", "qdot_w", "rdot", "az_hub",
+pub const SENSITIVITIES: [&str; 10] = [
+    "a1s_w", "p_w", "q_w", "r", "pdot_w", "qdot_w", "rdot", "ax_hub_w", "ay_hub_w", "az_hub",
 ];
+/// The first acceleration sensitivity.
+pub const FIRST_ACCELERATION: usize = 4;
 /// Values per node.
 pub const K: usize = SENS + SENSITIVITIES.len() * NQ;
 

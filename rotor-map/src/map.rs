@@ -325,17 +325,23 @@ impl RotorSurrogate for RotorMap {
         let mut unaccelerated = f.loads(&val);
         unaccelerated.force_nrev = f.back(nrev[0], nrev[1], nrev[2]);
         unaccelerated.moment_nrev = f.back(nrev[3], nrev[4], nrev[5]);
-        // The acceleration sensitivities are tabulated for ṗ, q̇ in wind
-        // axes, ṙ and the vertical hub acceleration: turned to shaft axes,
-        // ω̇x = (c, −s)·(ṗ_w, q̇_w) and ω̇y = (s, c)·(ṗ_w, q̇_w).
+        // The acceleration sensitivities are tabulated in wind axes: turned
+        // to shaft axes, a unit ω̇x is (c, −s) in (ṗ_w, q̇_w) and a unit ω̇y
+        // (s, c); the same for the hub's in-plane acceleration.
         let sens = |j: usize| -> [f64; NQ] { std::array::from_fn(|i| t[SENS + j * NQ + i]) };
-        let (pd, qd, rd, az) = (sens(4), sens(5), sens(6), sens(7));
-        let mix = |a: f64, b: f64| -> [f64; NQ] { std::array::from_fn(|i| a * pd[i] + b * qd[i]) };
-        let mut per_acceleration = [HubLoads::default(); 6];
-        per_acceleration[2] = f.loads(&az);
-        per_acceleration[3] = f.loads(&mix(c, -s));
-        per_acceleration[4] = f.loads(&mix(s, c));
-        per_acceleration[5] = f.loads(&rd);
+        let (pd, qd, rd) = (sens(4), sens(5), sens(6));
+        let (ax, ay, az) = (sens(7), sens(8), sens(9));
+        let mix = |a: f64, b: f64, x: &[f64; NQ], y: &[f64; NQ]| -> [f64; NQ] {
+            std::array::from_fn(|i| a * x[i] + b * y[i])
+        };
+        let per_acceleration = [
+            f.loads(&mix(c, -s, &ax, &ay)),
+            f.loads(&mix(s, c, &ax, &ay)),
+            f.loads(&az),
+            f.loads(&mix(c, -s, &pd, &qd)),
+            f.loads(&mix(s, c, &pd, &qd)),
+            f.loads(&rd),
+        ];
         HubAnswer {
             unaccelerated,
             per_acceleration,

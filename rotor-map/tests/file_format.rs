@@ -81,7 +81,12 @@ fn issue6_damaged_files_are_refused() {
 #[test]
 fn issue6_other_format_versions_are_refused() {
     let (_, bytes) = tiny();
-    for v in [0u32, file::FORMAT_VERSION + 1, u32::MAX] {
+    for v in [
+        0u32,
+        file::FORMAT_VERSION - 1,
+        file::FORMAT_VERSION + 1,
+        u32::MAX,
+    ] {
         let mut b = bytes.clone();
         b[8..12].copy_from_slice(&v.to_le_bytes());
         match decode(&b) {
