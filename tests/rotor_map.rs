@@ -198,3 +198,29 @@ fn issue6_every_command_flies_the_map() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
+    let map = coarse_map("probe", "3");
+    let o = rotorlab(&[
+        "rotor-map",
+        "probe",
+        map.to_str().unwrap(),
+        "--speed",
+        "60",
+        "--threshold-pct",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("blade-element trim at 60 kt sits at μ"), "{s}");
+    // Threshold 0 lists every value: 155 rows after the two header lines.
+    assert_eq!(s.lines().count(), 2 + 155, "{s}");
+    // A 3-node map is far off somewhere between its nodes.
+    let worst = s
+        .lines()
+        .skip(2)
+        .filter_map(|l| l.split_whitespace().nth(3)?.parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
+}
