@@ -36,12 +36,7 @@ pub struct Header {
     pub values: Vec<String>,
 }
 
-/// Values per node in memory: the K tabulated ones, then the curvature
-/// of each averaged quantity along each of the four axes.
-pub const KX: usize = K + 4 * NQ;
-
-/// A rotor map: the header and, per node, the K tabulated values followed
-/// by the curvatures derived from them.
+/// A rotor map: the header and, per node, the K tabulated values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorMap {
     pub header: Header,
@@ -60,61 +55,22 @@ impl RotorMap {
     /// A map from its header and `nodes × K` tabulated values (which must
     /// match the header's axes; [`crate::file::decode`] checks that).
     pub fn new(header: Header, data: Vec<f64>) -> RotorMap {
-        let nodes = data.len() / K;
-        let mut table = vec![0.0; nodes * KX];
-        for n in 0..nodes {
-            table[n * KX..n * KX + K].copy_from_slice(&data[n * K..(n + 1) * K]);
-        }
-        let mut map = RotorMap {
+        RotorMap {
             header,
-            table,
+            table: data,
             source: None,
-        };
-        map.derive_curvatures();
-        map
+        }
     }
 
     /// The K tabulated values, node after node (what the file stores).
     pub fn tabulated(&self) -> impl Iterator<Item = f64> + '_ {
-        self.table
-            .chunks_exact(KX)
-            .flat_map(|c| c[..K].iter().copied())
-    }
-
-    /// Second differences of each averaged quantity along each axis, at
-    /// every node (three-point, non-uniform; an end node takes its
-    /// neighbour's). Linear interpolation corrected by them is exact for
-    /// quadratics, which is what the stall-curved thrust needs.
-    fn derive_curvatures(&mut self) {
-        let ax = self.header.axes.clone();
-        let n = ax.resolution().as_array();
-        let stride = [n[1] * n[2] * n[3], n[2] * n[3], n[3], 1];
-        let nodes = n.iter().product::<usize>();
-        for node in 0..nodes {
-            for d in 0..4 {
-                let b = ax.all()[d];
-                let i = node / stride[d] % n[d];
-                if n[d] < 3 {
-                    continue;
-                }
-                let c = i.clamp(1, n[d] - 2);
-                let centre = node - i * stride[d] + c * stride[d];
-                let (lo, hi) = (centre - stride[d], centre + stride[d]);
-                let (h0, h1) = (b[c] - b[c - 1], b[c + 1] - b[c]);
-                for q in 0..NQ {
-                    let f = |m: usize| self.table[m * KX + q];
-                    let curv =
-                        2.0 * ((f(hi) - f(centre)) / h1 - (f(centre) - f(lo)) / h0) / (h0 + h1);
-                    self.table[node * KX + K + d * NQ + q] = curv;
-                }
-            }
-        }
+        self.table.iter().copied()
     }
 
     /// The values of node (i, j, k, l) in memory.
     pub fn node(&self, i: usize, j: usize, k: usize, l: usize) -> &[f64] {
         let n = self.header.axes.index(i, j, k, l);
-        &self.table[n * KX..(n + 1) * KX]
+        &self.table[n * K..(n + 1) * K]
     }
 
     /// Size of the table in memory (bytes).
@@ -122,28 +78,20 @@ impl RotorMap {
         self.table.len() * std::mem::size_of::<f64>()
     }
 
-    /// All K values at a point of the four axes: multilinear, and the
-    /// averaged quantities corrected by their interpolated curvature,
-    /// f ≈ lerp − t(1 − t) h²/2 · f″ on each axis.
+    /// All K values at a point of the four axes, multilinear. (A
+    /// curvature correction, exact for quadratics, helped the plain grid
+    /// near stall; on the sheared grid it made the trims worse, 4 % of
+    /// longitudinal stick at 10 kt against 0.06 % without, and cost a
+    /// third more values per lookup, so it went.)
     pub fn interpolate(&self, x: [f64; 4]) -> [f64; K] {
         self.interpolate_cells(&self.header.axes.locate(x))
     }
 
     /// [`RotorMap::interpolate`] at a located point.
     fn interpolate_cells(&self, cells: &[(usize, f64); 4]) -> [f64; K] {
-        let ax = &self.header.axes;
-        let mut out = [0.0; KX];
-        self.accumulate(cells, 0..KX, &mut out);
-        for d in 0..4 {
-            let (i, t) = cells[d];
-            let b = ax.all()[d];
-            let h = b[i + 1] - b[i];
-            let c = 0.5 * t * (1.0 - t) * h * h;
-            for q in 0..NQ {
-                out[q] -= c * out[K + d * NQ + q];
-            }
-        }
-        std::array::from_fn(|k| out[k])
+        let mut out = [0.0; K];
+        self.accumulate(cells, 0..K, &mut out);
+        out
     }
 
     /// Multilinear sum of values `range` of the 16 corners into `out`.
@@ -169,7 +117,7 @@ impl RotorMap {
                 }
             }
             weights[corner] = w;
-            starts[corner] = self.header.axes.index(ix[0], ix[1], ix[2], ix[3]) * KX + range.start;
+            starts[corner] = self.header.axes.index(ix[0], ix[1], ix[2], ix[3]) * K + range.start;
         }
         let out = &mut out[range.clone()];
         #[cfg(target_arch = "x86_64")]
@@ -397,10 +345,9 @@ mod tests {
     }
 
     #[test]
-    fn lookup_is_exact_for_quadratics_and_bilinear_terms() {
+    fn lookup_is_exact_for_multilinear_functions() {
         let f = |x: [f64; 4]| {
-            1.0 + 2.0 * x[0] - 3.0 * x[1] * x[1] + 0.5 * x[2] * x[3] + 4.0 * x[3] * x[3]
-                - x[0] * x[0]
+            1.0 + 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2] * x[3] + 4.0 * x[0] * x[1] * x[3]
         };
         let m = synthetic(f);
         for k in 0..200 {
@@ -412,7 +359,6 @@ mod tests {
                 -0.3 + 0.6 * u(3.3),
             ];
             let v = m.interpolate(x);
-            // The averaged quantities get the curvature correction.
             assert!((v[0] - f(x)).abs() < 1e-12, "{x:?}: {} vs {}", v[0], f(x));
         }
     }
