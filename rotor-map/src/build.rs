@@ -56,6 +56,22 @@ struct Point {
     acc: [f64; 6],
 }
 
+impl Point {
+    /// The node at map coordinates (μ, μz, θ0, B1s_w): no lateral cyclic,
+    /// rates or accelerations (those are sensitivities).
+    fn at(x: [f64; 4]) -> Point {
+        Point {
+            mu: x[0],
+            mu_z: x[1],
+            collective: x[2],
+            a1s: 0.0,
+            b1s: x[3],
+            rates: Vec3::ZERO,
+            acc: [0.0; 6],
+        }
+    }
+}
+
 /// The clamped blade-element rotor the map is built from.
 struct Rig {
     params: Params,
@@ -440,15 +456,7 @@ pub fn reference(p: &Params, x: [f64; 4]) -> Result<[f64; K], MapError> {
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
     let cold = *m.state();
-    let pt = Point {
-        mu: x[0],
-        mu_z: x[1],
-        collective: x[2],
-        a1s: 0.0,
-        b1s: x[3],
-        rates: Vec3::ZERO,
-        acc: [0.0; 6],
-    };
+    let pt = Point::at(x);
     rig.node(&mut m, &cold, &pt, COLD_REVS)
         .map(|(v, _)| v)
         .map_err(|reason| MapError::BuildDiverged {
@@ -503,16 +511,7 @@ fn slice(
                 } else {
                     r.cyclic - 1 - ll
                 };
-                let x = axes.point(i, j, k, l);
-                let pt = Point {
-                    mu: x[0],
-                    mu_z: x[1],
-                    collective: x[2],
-                    a1s: 0.0,
-                    b1s: x[3],
-                    rates: Vec3::ZERO,
-                    acc: [0.0; 6],
-                };
+                let pt = Point::at(axes.point(i, j, k, l));
                 let n = axes.index(i, j, k, l);
                 let local = n - axes.index(i, 0, 0, 0);
                 // From the neighbour's periodic state, or else from cold.
