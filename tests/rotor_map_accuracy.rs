@@ -2,7 +2,7 @@
 //! built from, by the FAA Part 60 bands (rotorlab::commands::rotor_check),
 //! and a deliberately coarse map caught by the same checks.
 //!
-//! The default map takes about three and a half minutes to build on two
+//! The default map takes about four minutes to build on two
 //! cores; it is built once, in this process.
 
 use rotor_map::{file, ConfigId, Resolution};
@@ -58,8 +58,8 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         .iter()
         .map(|t| t.torque_diff_pct.abs())
         .fold(0.0, f64::max);
-    // The sheared grid puts the trims on node lines: 0.7 % measured,
-    // against 2.3–3.5 % for plain grids of the same size.
+    // The sheared grid puts the trims on node lines: 0.53 % measured,
+    // against 2.3–3.5 % for plain grids of about the same size.
     assert!(worst_torque < 1.5, "{worst_torque}");
     // The two impulses stay inside the short-term bands for 5 s, n_z
     // included: the lagged loads follow the flap response (a quasi-static
@@ -71,7 +71,7 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // The 1 in lateral step and the pedal doublet leave the bands once the
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
     // issue 6; the check must say so, not hide it. With the cyclic loads on
-    // the flap modes the lateral step stays inside for its first 1.75 s
+    // the flap modes the lateral step stays inside for its first 1.8 s
     // (0.25 s with a first-order lag); the doublet leaves at 0.24 s.
     for (name, inside_s) in [("lat-step", 1.5), ("pedal-doublet", 0.2)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();

@@ -19,14 +19,15 @@ pub struct Resolution {
 }
 
 impl Default for Resolution {
-    /// 11 × 14 × 16 × 17 = 41,888 nodes (docs/PERFORMANCE.md gives the
+    /// 13 × 14 × 16 × 17 = 49,504 nodes (docs/PERFORMANCE.md gives the
     /// build time, docs/ROTOR_MAP.md the accuracy and the other grids
-    /// tried). Between 100 and 130 kt the retreating-blade stall boundary
-    /// crosses the cells around the trims; collective, cyclic and μz need
-    /// the finest spacing there, μ the least.
+    /// tried). On the sheared grid the trims lie on node lines in μz, θ0
+    /// and B1s; what is left is the μ spacing along the trim line, where
+    /// the stall grows between 100 and 130 kt (11 μ nodes left ∂M/∂q 21 %
+    /// off at 115 kt, 13 leave every value within 10 %).
     fn default() -> Self {
         Resolution {
-            mu: 11,
+            mu: 13,
             mu_z: 14,
             collective: 16,
             cyclic: 17,
@@ -364,7 +365,7 @@ mod tests {
     fn resolution_parses_and_refuses() {
         let r: Resolution = "3".parse().unwrap();
         assert_eq!(r.nodes(), 81);
-        let r: Resolution = "11, 14,16,17".parse().unwrap();
+        let r: Resolution = "13, 14,16,17".parse().unwrap();
         assert_eq!(r, Resolution::default());
         for bad in ["", "1", "3,3", "a,3,3,3", "3,3,3,65"] {
             let e = bad.parse::<Resolution>().unwrap_err().to_string();
