@@ -176,7 +176,8 @@ pub fn evaluate(
     // The rotor as the body feels it now: the lagged loads (state), plus
     // the N/rev part, which does not lag. One answer, its accelerations
     // applied once they are known.
-    let answer = s.answer(&query(&frame, x[AZIMUTH]));
+    let q = query(&frame, x[AZIMUTH]);
+    let answer = s.answer(&q);
     let (f_nrev, m_nrev) = (
         answer.unaccelerated.force_nrev,
         answer.unaccelerated.moment_nrev,
@@ -187,7 +188,7 @@ pub fn evaluate(
     let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + f_nrev;
     let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + m_nrev;
     let tpp = [lagged[TPP], lagged[TPP + 1], lagged[TPP + 2]];
-    let v_air = v_s + w_s.cross(r_hub) - frame.wind_s;
+    let v_air = q.hub_air_velocity;
     let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
     let mu_z = v_air.z / tip_speed;
     let wake_skew = mu.atan2(mu_z + lam_i);
