@@ -45,9 +45,51 @@ fn check(map: &Path) -> CheckReport {
     r
 }
 
+/// Eigenvalues of the full linear model at 115 kt whose frequency lies in
+/// `band` (rad/s), as (real, imaginary).
+fn modes_in(p: &sim_core::Params, band: std::ops::Range<f64>) -> Vec<(f64, f64)> {
+    let (_, lm) = rotorlab::commands::linearize::trim_and_linearize(p, 115.0, 90.0, 24).unwrap();
+    let eig = lm.a.clone().complex_eigenvalues();
+    let mut v: Vec<(f64, f64)> = eig
+        .iter()
+        .filter(|e| band.contains(&e.im))
+        .map(|e| (e.re, e.im))
+        .collect();
+    v.sort_by(|a, b| a.1.total_cmp(&b.1));
+    v
+}
+
+/// The lag modes the map's loads reach the hub through, coupled with the
+/// body, against the blade-element rotor's own (docs/ROTOR_MAP.md, "Load
+/// dynamics"): the regressing and advancing cyclic lag modes and the
+/// collective lag mode with the body's yaw.
+fn check_lag_modes(map: &Path) {
+    let cfg = root().join("configs/psh.toml");
+    let be = sim_core::config::load(&cfg).unwrap();
+    let mut mp = be.clone();
+    rotor_map::install(&mut mp, map, &cfg).unwrap();
+    for (name, band) in [
+        ("collective lag", 6.8..8.0),
+        ("regressing lag", 10.0..20.0),
+        ("advancing lag", 28.0..40.0),
+    ] {
+        let (b, m) = (modes_in(&be, band.clone()), modes_in(&mp, band));
+        eprintln!("{name}: blade-element {b:?}, map {m:?}");
+        assert_eq!((b.len(), m.len()), (1, 1), "{name}");
+        let (b, m) = (b[0], m[0]);
+        assert!(
+            (m.1 / b.1 - 1.0).abs() < 0.03,
+            "{name} frequency {m:?} vs {b:?}"
+        );
+        assert!((m.0 - b.0).abs() < 0.3, "{name} decay {m:?} vs {b:?}");
+    }
+}
+
 #[test]
 fn issue6_default_map_against_the_blade_element_rotor() {
-    let r = check(&build(&Resolution::default().to_string(), "default.rmap"));
+    let map = build(&Resolution::default().to_string(), "default.rmap");
+    check_lag_modes(&map);
+    let r = check(&map);
     // Trim, hover to 120 kt every 10 kt: every point inside every band.
     assert_eq!(r.trim.len(), 13);
     for t in &r.trim {

@@ -356,11 +356,7 @@ pub fn evaluate(
     let (mut eta0, mut eta_c, mut eta_s) = (0.0, 0.0, 0.0);
     let mut tips = [Vec3::ZERO; MAX_BLADES];
     let mut azimuths = [0.0; MAX_BLADES];
-    let (lag_c, lag_k) = if p.physics.lag_damper {
-        (rot.lag_damper, rot.lag_spring)
-    } else {
-        (0.0, 0.0)
-    };
+    let (lag_c, lag_k) = rot.lag_restraint(p.physics.lag_damper);
 
     let want_tpp = out.is_some() || p.interference.needs_flapping();
     // The Ω row and column are needed when Ω is free, or for the shaft

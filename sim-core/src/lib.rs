@@ -34,6 +34,7 @@ pub mod inflow;
 pub mod inputs;
 pub mod interference;
 pub mod linear;
+pub mod load_modes;
 pub mod maneuver;
 pub mod model;
 pub mod params;

@@ -6,9 +6,10 @@
 //!
 //! The blade-element rotor steps by classical RK4: its blades flap at
 //! about once per revolution and the step is 1/24 of one. A surrogate
-//! rotor has no blade states; its fastest motion is the load lag (τ ≈ 8
-//! steps), so it steps by second-order Adams–Bashforth, one evaluation per
-//! step instead of four (see docs/ROTOR_MAP.md, "Integration").
+//! rotor has no blade states, only its load modes, so it steps by
+//! third-order Adams–Bashforth: one evaluation per step instead of four,
+//! and stable for the lightly damped lag modes near 1.7/rev (see
+//! docs/ROTOR_MAP.md, "Integration").
 
 use crate::config;
 use crate::controls::Stick;
@@ -46,7 +47,16 @@ pub struct Snapshot {
     state: StateVector,
     frame: u64,
     trim: Stick,
-    history: Option<[f64; N_STATES]>,
+    history: History,
+}
+
+/// The derivatives at the start of the last two steps (Adams–Bashforth
+/// history, surrogate rotors only). Empty after the state was set: the
+/// next steps then start at lower order (Euler, then AB2).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct History {
+    last: Option<[f64; N_STATES]>,
+    before: Option<[f64; N_STATES]>,
 }
 
 /// One helicopter model.
@@ -59,10 +69,8 @@ pub struct Model {
     mode: BodyMode,
     envelope: Envelope,
     last_input: Stick,
-    /// The derivative at the start of the last step (Adams–Bashforth
-    /// history, surrogate rotors only). `None` after the state was set: the
-    /// next step is then a forward-Euler start.
-    history: Option<[f64; N_STATES]>,
+    /// Adams–Bashforth history (surrogate rotors only).
+    history: History,
 }
 
 impl Model {
@@ -81,7 +89,7 @@ impl Model {
             mode: BodyMode::Free,
             envelope: Envelope::default(),
             last_input: Stick::default(),
-            history: None,
+            history: History::default(),
         }
     }
 
@@ -91,7 +99,7 @@ impl Model {
     /// Change parameters (for tests and analysis). The step size follows
     /// `steps_per_rev`.
     pub fn params_mut(&mut self) -> &mut Params {
-        self.history = None;
+        self.history = History::default();
         &mut self.params
     }
     pub fn state(&self) -> &StateVector {
@@ -99,7 +107,21 @@ impl Model {
     }
     pub fn set_state(&mut self, s: StateVector) {
         self.state = s;
-        self.history = None;
+        self.history = History::default();
+    }
+    /// Put a surrogate rotor's lagged loads and inflow at their
+    /// quasi-static values for zero pilot input (a rotor that has settled);
+    /// the blade-element rotor's blades are left as they are.
+    pub fn settle_rotor(&mut self) {
+        if let Rotor::Surrogate { surrogate, .. } = &self.params.rotor_model {
+            crate::surrogate::settle(
+                &self.params,
+                &mut self.state,
+                &Stick::default(),
+                surrogate.as_ref(),
+            );
+            self.history = History::default();
+        }
     }
     pub fn frame(&self) -> u64 {
         self.frame
@@ -112,7 +134,7 @@ impl Model {
     }
     pub fn set_body_mode(&mut self, m: BodyMode) {
         self.mode = m;
-        self.history = None;
+        self.history = History::default();
     }
     pub fn body_mode(&self) -> BodyMode {
         self.mode
@@ -164,17 +186,12 @@ impl Model {
         }
         let dt = self.params.dt();
         let (next, history) = if self.params.rotor_model.is_blade_element() {
-            (rk4(&self.params, &self.state, u, self.mode, dt), None)
+            (
+                rk4(&self.params, &self.state, u, self.mode, dt),
+                History::default(),
+            )
         } else {
-            let (next, f) = ab2(
-                &self.params,
-                &self.state,
-                self.history.as_ref(),
-                u,
-                self.mode,
-                dt,
-            );
-            (next, Some(f))
+            adams_bashforth(&self.params, &self.state, &self.history, u, self.mode, dt)
         };
         let next = StateVector {
             time: (self.frame + 1) as f64 * dt,
@@ -229,34 +246,44 @@ pub fn rk4(p: &Params, s: &StateVector, u: &Stick, mode: BodyMode, dt: f64) -> S
     out
 }
 
-/// One second-order Adams–Bashforth step, x' = x + dt (3/2 f(x) − 1/2 f₋₁),
-/// from the derivative `previous` at the start of the last step (forward
-/// Euler without one). Returns the new state and f(x), the next step's
-/// history. Stable for real eigenvalues with |λ| dt < 1; a surrogate
-/// model's fastest is the load lag, dt/τ ≈ 0.12.
-pub fn ab2(
+/// One third-order Adams–Bashforth step,
+/// x' = x + dt (23 f(x) − 16 f₋₁ + 5 f₋₂)/12, from the derivatives at the
+/// start of the last two steps (AB2, then Euler, with fewer). Returns the
+/// new state and the next step's history. AB3 is stable on the imaginary
+/// axis up to |λ| dt = 0.72, which the surrogate's lightly damped advancing
+/// lag mode (≈ 0.44 at 24 steps per revolution) needs; AB2 is not.
+pub fn adams_bashforth(
     p: &Params,
     s: &StateVector,
-    previous: Option<&[f64; N_STATES]>,
+    history: &History,
     u: &Stick,
     mode: BodyMode,
     dt: f64,
-) -> (StateVector, [f64; N_STATES]) {
+) -> (StateVector, History) {
     let f = evaluate(p, s, u, mode, None);
     let mut out = *s;
-    match previous {
-        Some(g) => {
+    match (&history.last, &history.before) {
+        (Some(g), Some(h)) => {
+            for i in 0..N_STATES {
+                out.x[i] = s.x[i] + dt * (23.0 * f[i] - 16.0 * g[i] + 5.0 * h[i]) / 12.0;
+            }
+        }
+        (Some(g), None) => {
             for i in 0..N_STATES {
                 out.x[i] = s.x[i] + dt * (1.5 * f[i] - 0.5 * g[i]);
             }
         }
-        None => {
+        _ => {
             for i in 0..N_STATES {
                 out.x[i] = s.x[i] + dt * f[i];
             }
         }
     }
-    (out, f)
+    let next = History {
+        last: Some(f),
+        before: history.last,
+    };
+    (out, next)
 }
 
 fn normalise(mut s: StateVector) -> StateVector {

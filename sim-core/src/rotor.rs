@@ -150,6 +150,15 @@ impl RotorParams {
     pub fn lag_frequency_per_rev(&self) -> f64 {
         (self.hinge_offset * self.mass.s1 / self.mass.s2).sqrt()
     }
+    /// Lag damper (ft·lb·s/rad) and lag spring (ft·lb/rad), or none when
+    /// the physics switch `lag_damper` is off.
+    pub fn lag_restraint(&self, lag_damper: bool) -> (f64, f64) {
+        if lag_damper {
+            (self.lag_damper, self.lag_spring)
+        } else {
+            (0.0, 0.0)
+        }
+    }
     pub fn solidity(&self) -> f64 {
         self.blades as f64 * self.chord / (std::f64::consts::PI * self.radius)
     }

@@ -13,46 +13,61 @@
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
 use crate::dynamics::{cholesky, put3, substitute, BodyMode, FlightFrame, Outputs, NC};
+use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
-use crate::rotor_model::{BladeInertia, HubQuery, RotorSurrogate};
+use crate::rotor_model::{BladeInertia, HubAnswer, HubLoads, HubQuery, RotorSurrogate};
 use crate::state::*;
 use crate::vec3::{Mat3, Vec3};
+use nalgebra::Complex;
 
 /// First state slot of the lagged hub loads (the blade slots, unused here).
 pub const LAGGED: usize = BLADES;
-/// Lagged values: force (3), moment (3), thrust, aerodynamic torque, shaft
-/// torque, tip-path plane (3).
-pub const N_LAGGED: usize = 12;
+/// Lagged values: force (3), moment (3), tip-path-plane tilt a1s, b1s (2),
+/// and the in-plane force (x, y) the hub's in-plane acceleration adds (2).
+pub const N_LAGGED: usize = 10;
 const F: usize = 0;
 const M: usize = 3;
-const THRUST: usize = 6;
-const AERO_TORQUE: usize = 7;
-const SHAFT_TORQUE: usize = 8;
-const TPP: usize = 9;
-/// The in-plane pairs that follow the cyclic flap modes (second order):
-/// hub moment (x, y) and tip-path-plane tilt (a1s, b1s).
-const CYCLIC_PAIRS: [usize; 2] = [M, TPP + 1];
-/// First state slot of those pairs' rates (2 per pair).
-pub const CYCLIC_RATES: usize = LAGGED + N_LAGGED;
-/// Blade slots a surrogate uses: lagged values and the pairs' rates.
-pub const N_SLOTS: usize = N_LAGGED + 2 * CYCLIC_PAIRS.len();
+const TILT: usize = 6;
+const INPLANE: usize = 8;
+/// First state slot of the modes' rates.
+pub const RATES: usize = LAGGED + N_LAGGED;
+/// The hub moment (x, y) follows the cyclic flap modes.
+const FLAP_PAIR: (usize, usize) = (M, RATES);
+/// The blades' in-plane answer to an in-plane hub acceleration (their
+/// centre of mass lagging behind) follows the cyclic lag modes.
+const LAG_PAIR: (usize, usize) = (INPLANE, RATES + 2);
+/// The hub yaw moment follows the collective lag mode.
+const YAW: (usize, usize) = (M + 2, RATES + 4);
+/// Blade slots a surrogate uses: lagged values and the modes' rates.
+pub const N_SLOTS: usize = N_LAGGED + 5;
 
-/// The lagged quantities' quasi-static targets, in state order.
-fn targets(l: &crate::rotor_model::HubLoads) -> [f64; N_LAGGED] {
+/// The lagged quantities' quasi-static targets, in state order: `l` with
+/// the hub accelerating, of which `inplane` is the in-plane force that the
+/// hub's inertial acceleration in the plane adds (what the lag modes
+/// carry).
+fn targets(l: &HubLoads, inplane: Vec3) -> [f64; N_LAGGED] {
     [
-        l.force.x,
-        l.force.y,
+        l.force.x - inplane.x,
+        l.force.y - inplane.y,
         l.force.z,
         l.moment.x,
         l.moment.y,
         l.moment.z,
-        l.thrust,
-        l.aero_torque,
-        l.shaft_torque,
-        l.tpp[0],
         l.tpp[1],
         l.tpp[2],
+        inplane.x,
+        inplane.y,
     ]
+}
+
+/// The pair at slot `k` as one complex number.
+fn pair(x: &[f64], k: usize) -> Complex<f64> {
+    Complex::new(x[k], x[k + 1])
+}
+
+fn put_pair(x: &mut [f64], k: usize, w: Complex<f64>) {
+    x[k] = w.re;
+    x[k + 1] = w.im;
 }
 
 /// The body a surrogate rotor flies: the fuselage and the blades' rigid
@@ -68,6 +83,9 @@ pub struct SurrogateBody {
     /// ν_β² − 1 = e S1 / S2: the flap frequency's excess over 1/rev that
     /// the hinge offset gives (no flap spring).
     pub flap_stiffness: f64,
+    /// The lag hinge: it sets the lag modes the in-plane loads reach the
+    /// hub through.
+    pub lag_hinge: LagHinge,
     /// Cholesky factor of the mass matrix over (V, ω) in shaft axes, or
     /// `None` if it is not positive definite (bad inertia data).
     factor: Option<[[f64; NC]; NC]>,
@@ -86,11 +104,17 @@ impl SurrogateBody {
             a[k][k] += p.fuselage_mass;
         }
         put3(&mut a, 3, 3, &i_f);
+        let (lag_c, lag_k) = p.rotor.lag_restraint(p.physics.lag_damper);
         SurrogateBody {
             blades,
             fuselage_inertia: i_f,
             mass: p.fuselage_mass + blades.mass,
             flap_stiffness: p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2,
+            lag_hinge: LagHinge {
+                damping: lag_c / p.rotor.mass.s2,
+                spring: lag_k / p.rotor.mass.s2,
+                centrifugal: p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2,
+            },
             factor: cholesky(&mut a, 6).then_some(a),
         }
     }
@@ -132,7 +156,7 @@ pub fn hub_query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
 /// pilot input `pilot`, unaccelerated (a start with the rotor settled).
 pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurrogate) {
     let qs = s.loads(&query(&FlightFrame::of(p, st, pilot), st.x[AZIMUTH]));
-    st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs));
+    st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs, Vec3::ZERO));
     st.x[INFLOW] = qs.induced_inflow;
     for k in 1..crate::inflow::MAX_INFLOW_STATES {
         st.x[INFLOW + k] = 0.0;
@@ -140,6 +164,14 @@ pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurr
     for k in LAGGED + N_LAGGED..N_STATES {
         st.x[k] = 0.0;
     }
+}
+
+/// The in-plane force an in-plane hub acceleration `hub` adds to the
+/// answer (beyond the apparent mass the body carries).
+fn inplane_answer(answer: &HubAnswer, hub: Vec3) -> Vec3 {
+    let [ax, ay, ..] = &answer.per_acceleration;
+    let f = ax.force * hub.x + ay.force * hub.y;
+    Vec3::new(f.x, f.y, 0.0)
 }
 
 /// Time derivative of the state with a surrogate rotor (see
@@ -176,18 +208,33 @@ pub fn evaluate(
     // The rotor as the body feels it now: the lagged loads (state), plus
     // the N/rev part, which does not lag. One answer, its accelerations
     // applied once they are known.
+    let tau = s.load_lag();
+    let lagged = &x[LAGGED..LAGGED + N_LAGGED];
+    let flap = CyclicMode::flap(omega, tau, body.flap_stiffness);
+    let lag = CyclicMode::lag(omega, &body.lag_hinge);
+    let collective = CollectiveMode::lag(omega, &body.lag_hinge);
     let q = query(&frame, x[AZIMUTH]);
     let answer = s.answer(&q);
     let (f_nrev, m_nrev) = (
         answer.unaccelerated.force_nrev,
         answer.unaccelerated.moment_nrev,
     );
-    let tau = s.load_lag();
-    let lagged: [f64; N_LAGGED] = std::array::from_fn(|k| x[LAGGED + k]);
+    // What the hub feels: the lagged values through their modes.
+    let mut felt = [0.0; N_LAGGED];
+    felt.copy_from_slice(lagged);
+    for (k, rate, mode) in [
+        (FLAP_PAIR.0, FLAP_PAIR.1, &flap),
+        (LAG_PAIR.0, LAG_PAIR.1, &lag),
+    ] {
+        put_pair(&mut felt, k, mode.felt(pair(lagged, k), pair(x, rate)));
+    }
+    if let Some(c) = &collective {
+        felt[YAW.0] = c.felt(lagged[YAW.0], x[YAW.1]);
+    }
     let lam_i = x[INFLOW];
-    let hub_f = Vec3::new(lagged[F], lagged[F + 1], lagged[F + 2]) + f_nrev;
-    let hub_m = Vec3::new(lagged[M], lagged[M + 1], lagged[M + 2]) + m_nrev;
-    let tpp = [lagged[TPP], lagged[TPP + 1], lagged[TPP + 2]];
+    let inplane = Vec3::new(felt[INPLANE], felt[INPLANE + 1], 0.0);
+    let hub_f = Vec3::new(felt[F], felt[F + 1], felt[F + 2]) + inplane + f_nrev;
+    let hub_m = Vec3::new(felt[M], felt[M + 1], felt[M + 2]) + m_nrev;
     let v_air = q.hub_air_velocity;
     let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
     let mu_z = v_air.z / tip_speed;
@@ -196,7 +243,7 @@ pub fn evaluate(
     let af = if p.physics.airframe_aero {
         let wake = RotorWake {
             wake_skew,
-            a1s: tpp[1],
+            a1s: felt[TILT],
             induced_velocity: lam_i * tip_speed,
         };
         airframe::loads(
@@ -235,11 +282,13 @@ pub fn evaluate(
     // The quasi-static loads the lagged ones follow, for this motion and
     // this acceleration (which the lagged loads produced: no loop).
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
-    let qs = answer.accelerated(
-        Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub),
-        wdot_s,
-    );
-    let target = targets(&qs);
+    let hub_acc = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
+    let qs = answer.accelerated(hub_acc, wdot_s);
+    // The blades lag behind the hub's whole inertial acceleration in the
+    // plane, the turn's ω × V_hub included (the rate sensitivities hold
+    // that part of the quasi-static answer): it moves to the lag modes.
+    let inplane = inplane_answer(&answer, hub_acc + w_s.cross(v_s + w_s.cross(r_hub)));
+    let target = targets(&qs, inplane);
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
     let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
 
@@ -248,24 +297,28 @@ pub fn evaluate(
     for k in 0..N_LAGGED {
         dx[LAGGED + k] = (target[k] - lagged[k]) / tau;
     }
-    // The in-plane pairs, w = x + i y, follow the cyclic flap modes of a
-    // rotor on hinges (docs/ROTOR_MAP.md, "Load dynamics"):
-    // ẅ + C ẇ + K w = K w_qs, C = γΩ/8 − 2iΩ, K = (ν²−1)Ω² − iγΩ²/8,
-    // with γΩ/8 = 2/τ. Their regressing mode decays at 1/τ like the other
-    // loads; the advancing one adds the delay of the first ~0.1 s.
-    let (cr, ci) = (2.0 / tau, -2.0 * omega);
-    let (kr, ki) = (body.flap_stiffness * omega * omega, -2.0 * omega / tau);
-    for (n, &k) in CYCLIC_PAIRS.iter().enumerate() {
-        let (a, b) = (x[CYCLIC_RATES + 2 * n], x[CYCLIC_RATES + 2 * n + 1]);
-        let (du, dv) = (target[k] - lagged[k], target[k + 1] - lagged[k + 1]);
-        dx[LAGGED + k] = a;
-        dx[LAGGED + k + 1] = b;
-        dx[CYCLIC_RATES + 2 * n] = kr * du - ki * dv - (cr * a - ci * b);
-        dx[CYCLIC_RATES + 2 * n + 1] = kr * dv + ki * du - (cr * b + ci * a);
+    // The pairs and the yaw moment follow their modes (load_modes.rs).
+    for (k, rate, mode) in [
+        (FLAP_PAIR.0, FLAP_PAIR.1, &flap),
+        (LAG_PAIR.0, LAG_PAIR.1, &lag),
+    ] {
+        let wdot = pair(x, rate);
+        put_pair(&mut dx, LAGGED + k, wdot);
+        let wddot = mode.acceleration(pair(lagged, k), wdot, pair(&target, k));
+        put_pair(&mut dx, rate, wddot);
+    }
+    if let Some(c) = &collective {
+        let (k, rate) = YAW;
+        dx[LAGGED + k] = x[rate];
+        dx[rate] = c.acceleration(lagged[k], x[rate], target[k]);
     }
     dx[INFLOW] = (qs.induced_inflow - lam_i) / tau;
 
     if let Some(o) = out {
+        // The drive answers what the lag hinges pass: the shaft torque's
+        // transient is the yaw moment's, opposite.
+        let shaft_torque = qs.shaft_torque - (felt[YAW.0] - target[YAW.0]);
+        let tpp = [qs.tpp[0], felt[TILT], felt[TILT + 1]];
         let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
         let (tips, azimuths) = tips_from_tpp(p, x[AZIMUTH], &tpp);
         *o = Outputs {
@@ -281,11 +334,11 @@ pub fn evaluate(
             tail_rotor: af.tail_rotor,
             hub_force: c_sb.tmul_vec(hub_f),
             hub_moment: c_sb.tmul_vec(hub_m),
-            rotor_thrust: lagged[THRUST],
-            rotor_aero_torque: lagged[AERO_TORQUE],
-            shaft_torque: lagged[SHAFT_TORQUE],
-            shaft_power: lagged[SHAFT_TORQUE] * omega,
-            ct: lagged[THRUST] / norm,
+            rotor_thrust: qs.thrust,
+            rotor_aero_torque: qs.aero_torque,
+            shaft_torque,
+            shaft_power: shaft_torque * omega,
+            ct: qs.thrust / norm,
             mu,
             mu_z,
             lambda_induced: lam_i,

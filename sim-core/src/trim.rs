@@ -180,6 +180,10 @@ impl Evaluator<'_> {
             Err(_) => return ([f64::NAN; 6], s),
         }
         m.set_state(s);
+        // A surrogate starts each trial settled: its load modes decay more
+        // slowly than the averaging window (a blade-element rotor carries
+        // its blades over from the last trial instead).
+        m.settle_rotor();
         let spr = m.params().steps_per_rev;
         let u = Stick::default();
         for _ in 0..settle * self.patience * spr {

@@ -30,6 +30,10 @@ pub struct BenchArgs {
     /// Write the figures here as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// With a rotor map: skip the blade-element run beside it (for
+    /// profiling the map model alone; no ratio is reported).
+    #[arg(long)]
+    pub alone: bool,
 }
 
 /// One model's figures.
@@ -122,7 +126,7 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         }
         p.steps_per_rev = n;
     }
-    let reference = (!p.rotor_model.is_blade_element()).then(|| {
+    let reference = (!a.alone && !p.rotor_model.is_blade_element()).then(|| {
         let mut b = p.clone();
         b.rotor_model = sim_core::Rotor::BladeElement;
         Runner::new(b)
