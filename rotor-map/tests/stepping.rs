@@ -1,5 +1,5 @@
 //! Issue 6: a model flying a map steps by Adams–Bashforth with the last
-//! derivative as history. Snapshots carry that history, so a restored run
+//! two derivatives as history. Snapshots carry that history, so a restored run
 //! repeats the original bit for bit, and a fresh run from the same start
 //! gives the same states.
 

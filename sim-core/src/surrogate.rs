@@ -5,10 +5,11 @@
 //! ([`BladeInertia`]: rigid, less what the flap and lag hinges free), and
 //! their weight acts at the hub. The surrogate supplies everything else the blades do to the
 //! hub (aerodynamics, flapping, the velocity-product and gyroscopic terms of
-//! their periodic motion) as loads. Those loads reach the hub through the
-//! flap response, so they follow their quasi-static value with a
-//! first-order lag of the surrogate's time constant: the blade slots of the
-//! state hold the lagged loads, and the first inflow slot the lagged λ_i.
+//! their periodic motion) as quasi-static loads. A hinged blade passes them
+//! to the hub only as it moves on its hinges, so each is felt through the
+//! mode that carries it ([`crate::load_modes`]: flap response, cyclic flap,
+//! cyclic lag, collective lag): the blade slots of the state hold those
+//! modes, and the first inflow slot the lagged λ_i.
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
