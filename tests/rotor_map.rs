@@ -172,6 +172,14 @@ fn issue6_every_command_flies_the_map() {
         s.contains("blade-element rotor:") && s.contains("speed-up"),
         "{s}"
     );
+    // --alone steps the map model by itself (for profiling): no ratio.
+    let o = rotorlab(&["bench", "--seconds", "0.3", "--alone", "--rotor", "map", m]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        s.contains("rotor map") && !s.contains("blade-element rotor:") && !s.contains("speed-up"),
+        "{s}"
+    );
     // A map has no blade states for a 10-DOF model, and says so.
     let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
     assert_eq!(o.status.code(), Some(1));
