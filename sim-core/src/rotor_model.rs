@@ -221,10 +221,8 @@ impl Rotor {
     /// A surrogate rotor for the vehicle `p`. The body's inertia is taken
     /// from `p` now: install the surrogate after changing masses.
     pub fn surrogate(p: &Params, surrogate: Arc<dyn RotorSurrogate>) -> Rotor {
-        Rotor::Surrogate {
-            surrogate,
-            body: Box::new(SurrogateBody::of(p)),
-        }
+        let body = Box::new(SurrogateBody::of(p, surrogate.load_lag()));
+        Rotor::Surrogate { surrogate, body }
     }
     pub fn is_blade_element(&self) -> bool {
         matches!(self, Rotor::BladeElement)

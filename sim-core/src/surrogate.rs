@@ -87,13 +87,17 @@ pub struct SurrogateBody {
     /// The lag hinge: it sets the lag modes the in-plane loads reach the
     /// hub through.
     pub lag_hinge: LagHinge,
+    /// The modes at the nominal rotor speed and the surrogate's load lag,
+    /// formed once (the governed rotor stays at that speed).
+    modes: LoadModes,
     /// Cholesky factor of the mass matrix over (V, ω) in shaft axes, or
     /// `None` if it is not positive definite (bad inertia data).
     factor: Option<[[f64; NC]; NC]>,
 }
 
 impl SurrogateBody {
-    pub fn of(p: &Params) -> SurrogateBody {
+    /// The body of vehicle `p` on a surrogate whose loads lag by `tau` (s).
+    pub fn of(p: &Params, tau: f64) -> SurrogateBody {
         let blades = BladeInertia::of(p);
         let c_sb = &p.rotor.shaft_from_body;
         let i_f = c_sb.mul_mat(&p.inertia).mul_mat(&c_sb.transpose());
@@ -106,16 +110,19 @@ impl SurrogateBody {
         }
         put3(&mut a, 3, 3, &i_f);
         let (lag_c, lag_k) = p.rotor.lag_restraint(p.physics.lag_damper);
+        let flap_stiffness = p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2;
+        let lag_hinge = LagHinge {
+            damping: lag_c / p.rotor.mass.s2,
+            spring: lag_k / p.rotor.mass.s2,
+            centrifugal: flap_stiffness,
+        };
         SurrogateBody {
             blades,
             fuselage_inertia: i_f,
             mass: p.fuselage_mass + blades.mass,
-            flap_stiffness: p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2,
-            lag_hinge: LagHinge {
-                damping: lag_c / p.rotor.mass.s2,
-                spring: lag_k / p.rotor.mass.s2,
-                centrifugal: p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2,
-            },
+            flap_stiffness,
+            lag_hinge,
+            modes: LoadModes::at(p.rotor.nominal_speed, tau, flap_stiffness, &lag_hinge),
             factor: cholesky(&mut a, 6).then_some(a),
         }
     }
@@ -167,6 +174,40 @@ pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurr
     }
 }
 
+/// The three load modes at one rotor speed and load lag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LoadModes {
+    omega: f64,
+    tau: f64,
+    flap: CyclicMode,
+    lag: CyclicMode,
+    collective: Option<CollectiveMode>,
+}
+
+impl LoadModes {
+    fn at(omega: f64, tau: f64, flap_stiffness: f64, hinge: &LagHinge) -> LoadModes {
+        LoadModes {
+            omega,
+            tau,
+            flap: CyclicMode::flap(omega, tau, flap_stiffness),
+            lag: CyclicMode::lag(omega, hinge),
+            collective: CollectiveMode::lag(omega, hinge),
+        }
+    }
+}
+
+impl SurrogateBody {
+    /// The load modes at rotor speed `omega` and load lag `tau`: the ones
+    /// formed at install when they match (always, on the governed rotor).
+    fn modes_at(&self, omega: f64, tau: f64) -> LoadModes {
+        if omega == self.modes.omega && tau == self.modes.tau {
+            self.modes
+        } else {
+            LoadModes::at(omega, tau, self.flap_stiffness, &self.lag_hinge)
+        }
+    }
+}
+
 /// The in-plane force an in-plane hub acceleration `hub` adds to the
 /// answer (beyond the apparent mass the body carries).
 fn inplane_answer(answer: &HubAnswer, hub: Vec3) -> Vec3 {
@@ -211,9 +252,12 @@ pub fn evaluate(
     // applied once they are known.
     let tau = s.load_lag();
     let lagged = &x[LAGGED..LAGGED + N_LAGGED];
-    let flap = CyclicMode::flap(omega, tau, body.flap_stiffness);
-    let lag = CyclicMode::lag(omega, &body.lag_hinge);
-    let collective = CollectiveMode::lag(omega, &body.lag_hinge);
+    let LoadModes {
+        flap,
+        lag,
+        collective,
+        ..
+    } = body.modes_at(omega, tau);
     let q = query(&frame, x[AZIMUTH]);
     let answer = s.answer(&q);
     let (f_nrev, m_nrev) = (
