@@ -2,7 +2,7 @@
 //! built from, by the FAA Part 60 bands (rotorlab::commands::rotor_check),
 //! and a deliberately coarse map caught by the same checks.
 //!
-//! The default map takes about four minutes to build on two
+//! The default map takes about two and a half minutes to build on two
 //! cores; it is built once, in this process.
 
 use rotor_map::{file, ConfigId, Resolution};
@@ -100,9 +100,11 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         .iter()
         .map(|t| t.torque_diff_pct.abs())
         .fold(0.0, f64::max);
-    // The sheared grid puts the trims on node lines: 0.53 % measured,
-    // against 2.3–3.5 % for plain grids of about the same size.
-    assert!(worst_torque < 1.5, "{worst_torque}");
+    // The sheared grid puts the trims on node lines: +1.68 % measured (at
+    // 120 kt, the last trim before stall; 0.55 % at most up to 110 kt),
+    // against 2.3–3.5 % for plain grids of about the same size. (Before the
+    // nodes were shot periodic, session 5: 0.53 %, from biased values.)
+    assert!(worst_torque < 2.5, "{worst_torque}");
     // The two impulses stay inside the short-term bands for 5 s, n_z
     // included: the lagged loads follow the flap response (a quasi-static
     // rotor misses the one-frame impulse's n_z, see tests/analysis.rs).
@@ -113,9 +115,10 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // The 1 in lateral step and the pedal doublet leave the bands once the
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
     // issue 6; the check must say so, not hide it. With the cyclic loads on
-    // the flap modes the lateral step stays inside for its first 1.8 s
-    // (0.25 s with a first-order lag); the doublet leaves at 0.24 s.
-    for (name, inside_s) in [("lat-step", 1.5), ("pedal-doublet", 0.2)] {
+    // the flap modes and the values shot periodic the lateral step stays
+    // inside for its first 2.3 s (1.8 s marched, 0.25 s with a first-order
+    // lag); the doublet leaves at 0.27 s.
+    for (name, inside_s) in [("lat-step", 2.1), ("pedal-doublet", 0.2)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

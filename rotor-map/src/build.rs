@@ -4,17 +4,18 @@
 //! not move) at the node's airspeed, collective and cyclic, out of the
 //! hub-wind frame's x axis, the rotor governed and the inflow free to reach
 //! its momentum equilibrium. Blade weight is left out (the body carries
-//! it). From the previous node's periodic state the rotor settles for
-//! `SETTLE_REVS`, then `AVERAGE_REVS` are averaged and their N/rev
-//! harmonics taken. Sensitivities are central differences, each settled
-//! from the node's periodic state. Slices of constant μ are independent
-//! (each starts cold), so the map does not depend on how many threads
-//! built it.
+//! it). From the previous node's periodic state the rotor marches
+//! `SETTLE_REVS`, then the periodic solution is shot over a blade passage
+//! ([`crate::periodic`]) and its mean and N/rev harmonics taken.
+//! Sensitivities are differences of periodic solutions shot the same way
+//! from the node's. Slices of constant μ are independent (each starts
+//! cold), so the map does not depend on how many threads built it.
 
 use crate::error::MapError;
 use crate::grid::{Axes, Resolution};
 use crate::layout::*;
 use crate::map::{Header, RotorMap, WindFrame};
+use crate::periodic::{Linearised, Passage};
 use sim_core::controls::AxisRig;
 use sim_core::state::{blade, StateVector, AZIMUTH, RATE, VEL};
 use sim_core::vec3::Vec3;
@@ -22,13 +23,22 @@ use sim_core::{BodyMode, Drivetrain, Model, Params, Stick};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-pub const SETTLE_REVS: usize = 4;
-pub const AVERAGE_REVS: usize = 2;
+/// Revolutions marched from the neighbour's periodic state before the
+/// shooting ([`crate::periodic`]) takes over.
+pub const SETTLE_REVS: usize = 1;
 /// Revolutions from the cold start of each μ slice.
 pub const COLD_REVS: usize = 12;
-/// Revolutions settled and averaged for each sensitivity.
-pub const SENS_SETTLE_REVS: usize = 2;
-pub const SENS_AVERAGE_REVS: usize = 1;
+/// Where the shooting does not converge (deep stall, the vortex ring, a lag
+/// stop at the table's corners, where the rotor may have no periodic
+/// answer at all): the revolutions marched and averaged instead.
+pub const MARCH_REVS: usize = 12;
+/// The sensitivities of a node that had no periodic solution: marched this
+/// many revolutions and averaged over one (an estimate; such nodes sit far
+/// outside the flight envelope, at the table's corners).
+pub const CORNER_REVS: usize = 2;
+pub const AVERAGE_REVS: usize = 2;
+/// Values sampled per step: the NQ quantities and the loads' N/rev parts.
+const NS: usize = NQ + 2 * NLOADS;
 /// Central-difference steps: cyclic (rad), hub rates (rad/s).
 pub const DELTA_CYCLIC: f64 = 0.5 * std::f64::consts::PI / 180.0;
 pub const DELTA_RATE: f64 = 0.05;
@@ -72,9 +82,20 @@ impl Point {
     }
 }
 
+/// How a node's periodic solutions are found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Shooting over a blade passage ([`crate::periodic`]); what a build uses.
+    Shoot,
+    /// Marching this many revolutions (then averaging `AVERAGE_REVS`): the
+    /// slow, plain reference the shooting is tested against.
+    March(usize),
+}
+
 /// The clamped blade-element rotor the map is built from.
 struct Rig {
     params: Params,
+    method: Method,
     tip_speed: f64,
     /// The blades' apparent mass about the hub (what the body carries).
     apparent: [[f64; 6]; 6],
@@ -109,6 +130,7 @@ impl Rig {
         params.rigging.lat = unit;
         params.rigging.lon = unit;
         Ok(Rig {
+            method: Method::Shoot,
             tip_speed: p.rotor.nominal_speed * p.rotor.radius,
             apparent: sim_core::rotor_model::BladeInertia::about(p, Vec3::ZERO).mass_matrix,
             params,
@@ -143,77 +165,177 @@ impl Rig {
         });
     }
 
-    /// Settle, then average: the NQ quantities and the N/rev cos and sin
-    /// coefficients of the six loads.
-    fn solve(
+    /// One step's values: the NQ quantities, then each load times
+    /// 2 cos(Nψ) and 2 sin(Nψ) (their means are the N/rev coefficients).
+    fn sample(&self, m: &Model) -> [f64; NS] {
+        let u = Stick::default();
+        let o = m.outputs(&u);
+        let c_sb = &self.params.rotor.shaft_from_body;
+        let f = c_sb.mul_vec(o.hub_force);
+        let mm = c_sb.mul_vec(o.hub_moment);
+        let mut v = [0.0; NS];
+        v[..NQ].copy_from_slice(&[
+            f.x,
+            f.y,
+            f.z,
+            mm.x,
+            mm.y,
+            mm.z,
+            o.rotor_thrust,
+            o.rotor_aero_torque,
+            o.shaft_torque,
+            o.tpp[0],
+            o.tpp[1],
+            o.tpp[2],
+            o.lambda_induced,
+        ]);
+        let nb = self.params.rotor.blades as f64;
+        let (sn, cn) = (nb * m.state().x[AZIMUTH]).sin_cos();
+        for k in 0..NLOADS {
+            v[NQ + k] = 2.0 * v[k] * cn;
+            v[NQ + NLOADS + k] = 2.0 * v[k] * sn;
+        }
+        v
+    }
+
+    /// March `revs` revolutions from `from` placed at `pt`. From cold,
+    /// `hasten` puts the collective lag mode at its equilibrium once a
+    /// revolution on the way: near the periodic solution, not on it (the
+    /// kick is taken at one azimuth), so only as a start for the shooting.
+    fn settle(
+        &self,
+        m: &mut Model,
+        from: &StateVector,
+        pt: &Point,
+        revs: usize,
+        hasten: bool,
+    ) -> Result<(), String> {
+        self.place(m, from, pt);
+        let u = Stick::default();
+        for rev in 0..revs {
+            if hasten && rev >= 1 && rev + 1 < revs {
+                equilibrate_collective_lag(m);
+            }
+            for _ in 0..self.params.steps_per_rev {
+                m.step(&u).map_err(|e| e.to_string())?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Plain marching: `settle` revolutions, then the mean of `average`.
+    fn march(
         &self,
         m: &mut Model,
         from: &StateVector,
         pt: &Point,
         settle: usize,
         average: usize,
-    ) -> Result<([f64; NQ], [f64; 2 * NLOADS]), String> {
-        self.place(m, from, pt);
+    ) -> Result<[f64; NS], String> {
+        self.settle(m, from, pt, settle, false)?;
         let spr = self.params.steps_per_rev;
         let u = Stick::default();
-        for rev in 0..settle {
-            if rev >= 1 && rev + 1 < settle.max(3) {
-                equilibrate_collective_lag(m);
-            }
-            for _ in 0..spr {
-                m.step(&u).map_err(|e| e.to_string())?;
-            }
-        }
         let n = (average * spr) as f64;
-        let nb = self.params.rotor.blades as f64;
-        let c_sb = &self.params.rotor.shaft_from_body;
-        let (mut mean, mut harm) = ([0.0; NQ], [0.0; 2 * NLOADS]);
+        let mut mean = [0.0; NS];
         for _ in 0..average * spr {
             m.step(&u).map_err(|e| e.to_string())?;
-            let o = m.outputs(&u);
-            let f = c_sb.mul_vec(o.hub_force);
-            let mm = c_sb.mul_vec(o.hub_moment);
-            let v = [
-                f.x,
-                f.y,
-                f.z,
-                mm.x,
-                mm.y,
-                mm.z,
-                o.rotor_thrust,
-                o.rotor_aero_torque,
-                o.shaft_torque,
-                o.tpp[0],
-                o.tpp[1],
-                o.tpp[2],
-                o.lambda_induced,
-            ];
-            let (sn, cn) = (nb * m.state().x[AZIMUTH]).sin_cos();
-            for k in 0..NQ {
-                mean[k] += v[k] / n;
-            }
-            for k in 0..NLOADS {
-                harm[k] += 2.0 * v[k] * cn / n;
-                harm[NLOADS + k] += 2.0 * v[k] * sn / n;
+            for (a, v) in mean.iter_mut().zip(self.sample(m)) {
+                *a += v / n;
             }
         }
-        Ok((mean, harm))
+        Ok(mean)
     }
 
-    /// All K values of one node, starting from `from`; returns the node's
-    /// periodic state for the next node.
+    /// The periodic solution at `pt` from `from` (its rotor states, or
+    /// `guess`) by shooting with `lin`; without one, or if the shooting does
+    /// not converge, by marching. Counts the fallbacks. Returns the mean
+    /// values and the periodic rotor states.
+    fn periodic(
+        &self,
+        m: &mut Model,
+        from: &StateVector,
+        guess: Option<&[f64]>,
+        pt: &Point,
+        lin: Option<&Linearised>,
+        marched: &mut usize,
+    ) -> Result<([f64; NS], Vec<f64>), String> {
+        let passage = Passage::of(m);
+        if let Some(lin) = lin {
+            self.place(m, from, pt);
+            let start = *m.state();
+            let sample = |m: &Model| self.sample(m);
+            if let Ok((mean, s)) = passage.solve(m, &start, guess, lin, &sample) {
+                return Ok((mean, passage.pack(&s)));
+            }
+        }
+        let (settle, average) = match (self.method, lin) {
+            (Method::March(revs), _) => (revs, AVERAGE_REVS),
+            (Method::Shoot, Some(_)) => (MARCH_REVS, AVERAGE_REVS),
+            (Method::Shoot, None) => (CORNER_REVS, 1),
+        };
+        if self.method == Method::Shoot {
+            *marched += 1;
+        }
+        let mean = self.march(m, from, pt, settle, average)?;
+        Ok((mean, passage.pack(m.state())))
+    }
+
+    /// All K values of one node, starting from `from` after `settle`
+    /// revolutions of marching; returns the node's periodic state for the
+    /// next node and how many of its solves fell back to marching.
     fn node(
         &self,
         m: &mut Model,
         from: &StateVector,
         pt: &Point,
         settle: usize,
-    ) -> Result<([f64; K], StateVector), String> {
-        let (mean, harm) = self.solve(m, from, pt, settle, AVERAGE_REVS)?;
-        let periodic = *m.state();
+    ) -> Result<([f64; K], StateVector, usize), String> {
+        let mut marched = 0;
+        self.settle(m, from, pt, settle, settle == COLD_REVS)?;
+        let start = *m.state();
+        let passage = Passage::of(m);
+        let sample = |m: &Model| self.sample(m);
+        let shoot = |m: &mut Model, start: &StateVector| {
+            let first = passage.linearise(m, start).ok()?;
+            passage.solve(m, start, None, &first, &sample).ok()
+        };
+        let shot = match self.method {
+            // Where the first shot misses (the settle left the rotor far
+            // from its orbit after a large step between nodes), march
+            // closer and shoot again.
+            Method::Shoot => shoot(m, &start).or_else(|| {
+                self.settle(m, &start, pt, MARCH_REVS, false).ok()?;
+                let closer = *m.state();
+                shoot(m, &closer)
+            }),
+            Method::March(_) => None,
+        };
+        let (all, periodic) = match shot {
+            Some(solved) => solved,
+            None => {
+                if self.method == Method::Shoot {
+                    marched += 1;
+                }
+                let revs = match self.method {
+                    Method::March(revs) => revs,
+                    Method::Shoot => MARCH_REVS,
+                };
+                let all = self.march(m, &start, pt, revs, AVERAGE_REVS)?;
+                (all, *m.state())
+            }
+        };
+        // The sensitivities start from the periodic state: their Newton
+        // operator is taken there (from where the settle left the rotor it
+        // is too far off after a large step between nodes). Where the node
+        // itself had no periodic solution to shoot (far past stall, in the
+        // vortex ring at the table's corners) its sensitivities march too.
+        let lin = match (self.method, marched) {
+            (Method::Shoot, 0) => Some(passage.linearise(m, &periodic)?),
+            _ => None,
+        };
         let mut out = [0.0; K];
-        out[..NQ].copy_from_slice(&mean);
-        out[NREV_COS..SENS].copy_from_slice(&harm);
+        out[..NQ].copy_from_slice(&all[..NQ]);
+        out[NREV_COS..SENS].copy_from_slice(&all[NQ..]);
         let (da, dh) = (DELTA_ANGULAR_ACCELERATION, DELTA_HUB_ACCELERATION);
         let deltas = [
             DELTA_CYCLIC,
@@ -227,14 +349,14 @@ impl Rig {
             dh,
             dh,
         ];
-        let short = |m: &mut Model, q: &Point| {
-            self.solve(m, &periodic, q, SENS_SETTLE_REVS, SENS_AVERAGE_REVS)
-                .map(|(mean, _)| mean)
+        let mut solve = |m: &mut Model, q: &Point, guess: Option<&[f64]>| {
+            self.periodic(m, &periodic, guess, q, lin.as_ref(), &mut marched)
+                .map(|(v, z)| (<[f64; NQ]>::try_from(&v[..NQ]).unwrap_or([f64::NAN; NQ]), z))
         };
         // The blades answer the hub's accelerations linearly (inertia, and
         // the flapping it drives), so those take one-sided differences from
-        // a base solved the same short way.
-        let base = short(m, pt)?;
+        // the base.
+        let (base, z0) = solve(m, pt, None)?;
         for (j, delta) in deltas.iter().enumerate() {
             let shift = |sign: f64| {
                 let mut q = *pt;
@@ -247,11 +369,14 @@ impl Rig {
                 }
                 q
             };
-            let plus = short(m, &shift(1.0))?;
+            let (plus, zp) = solve(m, &shift(1.0), None)?;
             let (minus, span) = if j >= FIRST_ACCELERATION {
                 (base, *delta)
             } else {
-                (short(m, &shift(-1.0))?, 2.0 * delta)
+                // The answer is nearly linear: the minus side starts from
+                // the plus side's periodic state mirrored about the base.
+                let guess: Vec<f64> = z0.iter().zip(&zp).map(|(b, p)| 2.0 * b - p).collect();
+                (solve(m, &shift(-1.0), Some(&guess))?.0, 2.0 * delta)
             };
             for k in 0..NQ {
                 out[SENS + j * NQ + k] = (plus[k] - minus[k]) / span;
@@ -265,7 +390,7 @@ impl Rig {
                 }
             }
         }
-        Ok((out, periodic))
+        Ok((out, periodic, marched))
     }
 }
 
@@ -381,17 +506,18 @@ pub fn build(
         return Err(e);
     }
     let mut data = Vec::with_capacity(total * K);
-    let mut filled = 0;
+    let (mut filled, mut marched) = (0, 0);
     for (i, s) in slices
         .into_inner()
         .map_err(|_| MapError::Unsupported("a build thread panicked".into()))?
         .into_iter()
         .enumerate()
     {
-        let (s, f) = s.ok_or_else(|| MapError::Unsupported(format!("slice {i} was not built")))?;
-        debug_assert_eq!(s.len(), per_slice * K);
-        data.extend_from_slice(&s);
-        filled += f;
+        let s = s.ok_or_else(|| MapError::Unsupported(format!("slice {i} was not built")))?;
+        debug_assert_eq!(s.values.len(), per_slice * K);
+        data.extend_from_slice(&s.values);
+        filled += s.filled;
+        marched += s.marched;
     }
     let rot = &p.rotor;
     let air = sim_core::atmosphere::standard(p.initial.altitude);
@@ -413,6 +539,7 @@ pub fn build(
         settle_revs: SETTLE_REVS,
         average_revs: AVERAGE_REVS,
         filled_nodes: filled,
+        marched_solves: marched,
         axes,
         values: names(),
     };
@@ -450,15 +577,17 @@ pub fn trim_line(p: &Params, r: &Resolution) -> Vec<[f64; 4]> {
 
 /// The K values a node at map coordinates `x` (μ, μz, θ0, B1s_w) would
 /// hold, solved from cold: what the map should answer between its nodes.
-/// For judging a map's interpolation ([`crate::RotorMap::interpolate`]).
-pub fn reference(p: &Params, x: [f64; 4]) -> Result<[f64; K], MapError> {
-    let rig = Rig::new(p)?;
+/// For judging a map's interpolation ([`crate::RotorMap::interpolate`]);
+/// `method` is how its periodic solutions are found.
+pub fn reference(p: &Params, x: [f64; 4], method: Method) -> Result<[f64; K], MapError> {
+    let mut rig = Rig::new(p)?;
+    rig.method = method;
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
     let cold = *m.state();
     let pt = Point::at(x);
     rig.node(&mut m, &cold, &pt, COLD_REVS)
-        .map(|(v, _)| v)
+        .map(|(v, ..)| v)
         .map_err(|reason| MapError::BuildDiverged {
             node: 0,
             mu: x[0],
@@ -469,8 +598,14 @@ pub fn reference(p: &Params, x: [f64; 4]) -> Result<[f64; K], MapError> {
         })
 }
 
-/// A built slice's values and how many of its nodes were filled.
-type Slice = (Vec<f64>, usize);
+/// A built slice: its values, how many of its nodes were filled and how
+/// many of its solves were marched rather than shot.
+#[derive(Clone)]
+struct Slice {
+    values: Vec<f64>,
+    filled: usize,
+    marched: usize,
+}
 
 /// A node the blade-element rotor could not run: its place in the slice,
 /// its (μz, θ0, B1s) indices, where it is and why.
@@ -498,6 +633,7 @@ fn slice(
     let mut settle = COLD_REVS;
     let mut out = vec![0.0; r.mu_z * r.collective * r.cyclic * K];
     let mut failed = Vec::new();
+    let mut marched = 0;
     for j in 0..r.mu_z {
         for kk in 0..r.collective {
             let k = if j.is_multiple_of(2) {
@@ -520,9 +656,10 @@ fn slice(
                     rig.node(&mut m, &cold, &pt, COLD_REVS)
                 });
                 match solved {
-                    Ok((v, periodic)) => {
+                    Ok((v, periodic, n_marched)) => {
                         out[local * K..(local + 1) * K].copy_from_slice(&v);
                         from = periodic;
+                        marched += n_marched;
                         settle = SETTLE_REVS;
                     }
                     Err(reason) => failed.push(Failed {
@@ -569,5 +706,9 @@ fn slice(
         let v: Vec<f64> = out[src * K..(src + 1) * K].to_vec();
         out[local * K..(local + 1) * K].copy_from_slice(&v);
     }
-    Ok((out, failed.len()))
+    Ok(Slice {
+        values: out,
+        filled: failed.len(),
+        marched,
+    })
 }

@@ -26,7 +26,8 @@ use std::path::Path;
 pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// Bumped whenever the layout or the meaning of a value changes.
 /// 2: in-plane hub-acceleration sensitivities and the trim-line shear.
-pub const FORMAT_VERSION: u32 = 2;
+/// 3: every value from a periodic solution shot over a blade passage.
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {

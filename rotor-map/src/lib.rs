@@ -16,6 +16,7 @@ pub mod file;
 pub mod grid;
 pub mod layout;
 pub mod map;
+pub mod periodic;
 
 pub use build::{build, ConfigId};
 pub use error::MapError;

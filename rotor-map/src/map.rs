@@ -24,13 +24,17 @@ pub struct Header {
     /// γ = ρ a c (R − e)⁴ / I_β and the load lag 16/(γΩ) it gives (s).
     pub lock_number: f64,
     pub load_lag_s: f64,
-    /// Revolutions settled and averaged per node.
+    /// Revolutions marched from the neighbouring node before the periodic
+    /// solution is shot, and averaged where a solve had to march instead.
     pub settle_revs: usize,
     pub average_revs: usize,
     /// Nodes where the blade-element rotor could not run (past its lag
     /// stop, deep in stall at the table's corners), filled from the
     /// nearest node on their cyclic line.
     pub filled_nodes: usize,
+    /// Solves (node or sensitivity) whose periodic solution did not
+    /// converge by shooting and were marched for `MARCH_REVS` instead.
+    pub marched_solves: usize,
     pub axes: Axes,
     /// Names of the values stored per node.
     pub values: Vec<String>,
@@ -338,6 +342,7 @@ mod tests {
             settle_revs: 0,
             average_revs: 0,
             filled_nodes: 0,
+            marched_solves: 0,
             axes,
             values: names(),
         };

@@ -64,7 +64,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let q = sim_core::surrogate::hub_query(m.params(), m.state(), &Stick::default());
     let x = map.coordinates(&q);
     let interp = map.interpolate(x);
-    let reference = rotor_map::build::reference(&be, x)?;
+    let reference = rotor_map::build::reference(&be, x, rotor_map::build::Method::Shoot)?;
     let names = names();
     // Families: the averaged quantities, the N/rev block, each sensitivity.
     let family = |k: usize| {
