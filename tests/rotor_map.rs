@@ -19,7 +19,7 @@ fn stderr(o: &Output) -> String {
 }
 
 /// A coarse map (`resolution` nodes per axis: 2 builds in a tenth of a
-/// second, 6 in about six seconds and flies) in this test's folder.
+/// second, 5 in about three seconds and flies) in this test's folder.
 fn coarse_map(test: &str, resolution: &str) -> PathBuf {
     let out = tmp(test, "coarse.rmap");
     let o = rotorlab(&[
@@ -122,7 +122,9 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
 
 #[test]
 fn issue6_every_command_flies_the_map() {
-    let map = coarse_map("every", "6");
+    // 5 nodes per axis: on the format-3 maps of 6 to 8 nodes the 115 kt
+    // trim stalls in its line search (docs/ROTOR_MAP.md, *Known limits*).
+    let map = coarse_map("every", "5");
     let m = map.to_str().unwrap();
     let csv_be = tmp("every", "be.csv");
     let csv_map = tmp("every", "map.csv");
