@@ -59,11 +59,12 @@ fn modes_in(p: &sim_core::Params, band: std::ops::Range<f64>) -> Vec<(f64, f64)>
     v
 }
 
-/// The lag modes the map's loads reach the hub through, coupled with the
-/// body, against the blade-element rotor's own (docs/ROTOR_MAP.md, "Load
-/// dynamics"): the regressing and advancing cyclic lag modes and the
-/// collective lag mode with the body's yaw.
-fn check_lag_modes(map: &Path) {
+/// The rotor modes of the map model, coupled with the body, against the
+/// blade-element rotor's own (docs/ROTOR_MAP.md, "Load dynamics" and "Flap
+/// dynamics"): the regressing and advancing cyclic lag modes, the
+/// collective lag mode with the body's yaw, the roll–flap mode and the
+/// advancing flap mode.
+fn check_rotor_modes(map: &Path) {
     let cfg = root().join("configs/psh.toml");
     let be = sim_core::config::load(&cfg).unwrap();
     let mut mp = be.clone();
@@ -72,6 +73,8 @@ fn check_lag_modes(map: &Path) {
         ("collective lag", 6.8..8.0),
         ("regressing lag", 10.0..20.0),
         ("advancing lag", 28.0..40.0),
+        ("roll–flap", 5.0..5.95),
+        ("advancing flap", 40.0..45.0),
     ] {
         let (b, m) = (modes_in(&be, band.clone()), modes_in(&mp, band));
         eprintln!("{name}: blade-element {b:?}, map {m:?}");
@@ -88,7 +91,7 @@ fn check_lag_modes(map: &Path) {
 #[test]
 fn issue6_default_map_against_the_blade_element_rotor() {
     let map = build(&Resolution::default().to_string(), "default.rmap");
-    check_lag_modes(&map);
+    check_rotor_modes(&map);
     let r = check(&map);
     // Trim, hover to 120 kt every 10 kt: every point inside every band.
     assert_eq!(r.trim.len(), 13);
@@ -116,9 +119,10 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
     // issue 6; the check must say so, not hide it. With the cyclic loads on
     // the flap modes and the values shot periodic the lateral step stays
-    // inside for its first 2.3 s (1.8 s marched, 0.25 s with a first-order
-    // lag); the doublet leaves at 0.27 s.
-    for (name, inside_s) in [("lat-step", 2.1), ("pedal-doublet", 0.2)] {
+    // inside for its first 2.2 s (1.8 s marched, 0.25 s with a first-order
+    // lag). With the blade-element flap dynamics the doublet stays inside
+    // for 1.44 s (0.27 s with the loads on their own filters).
+    for (name, inside_s) in [("lat-step", 2.1), ("pedal-doublet", 1.3)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

@@ -17,6 +17,7 @@ use crate::layout::*;
 use crate::map::{Header, RotorMap, WindFrame};
 use crate::periodic::{Linearised, Passage};
 use sim_core::controls::AxisRig;
+use sim_core::flap_dynamics::{FlapDynamics, FlapPoint};
 use sim_core::state::{blade, StateVector, AZIMUTH, RATE, VEL};
 use sim_core::vec3::Vec3;
 use sim_core::{BodyMode, Drivetrain, Model, Params, Stick};
@@ -471,7 +472,7 @@ pub fn build(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RotorMap, MapError> {
     let rig = Rig::new(p)?;
-    let line = trim_line(p, resolution);
+    let (line, flap) = trim_line(p, resolution);
     let axes = Axes::sheared(p, resolution, &line);
     let total = resolution.nodes();
     let per_slice = total / resolution.mu;
@@ -542,6 +543,7 @@ pub fn build(
         marched_solves: marched,
         axes,
         values: names(),
+        flap,
     };
     Ok(RotorMap::new(header, data))
 }
@@ -549,13 +551,16 @@ pub fn build(
 /// The vehicle's level-flight trim line on the map's coordinates (μ, μz,
 /// θ0, B1s_w), from the blade-element trims at the airspeeds of the μ
 /// nodes, each continued from the last; it ends at the first speed that
-/// does not trim. The grid is sheared along it ([`Axes::sheared`]).
-pub fn trim_line(p: &Params, r: &Resolution) -> Vec<[f64; 4]> {
+/// does not trim. The grid is sheared along it ([`Axes::sheared`]). With
+/// it, the blade-element rotor's flap dynamics about each of those trims
+/// (a trim whose linearisation fails is left out of them).
+pub fn trim_line(p: &Params, r: &Resolution) -> (Vec<[f64; 4]>, FlapDynamics) {
     use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, KT_TO_FPS};
     let tip = p.rotor.nominal_speed * p.rotor.radius;
     let opts = TrimOptions::default();
     let mut prev = None;
     let mut line: Vec<[f64; 4]> = Vec::new();
+    let mut flap = FlapDynamics::default();
     for mu in Axes::for_vehicle(p, r).mu {
         let cond = TrimCondition::level(mu * tip / KT_TO_FPS, p.initial.altitude);
         let Ok(t) = trim(p, &cond, prev.as_ref(), &opts) else {
@@ -569,10 +574,13 @@ pub fn trim_line(p: &Params, r: &Resolution) -> Vec<[f64; 4]> {
         let x = WindFrame::of(&q, tip).x;
         if line.last().is_none_or(|l| x[0] > l[0]) {
             line.push(x);
+            if let Ok(f) = FlapPoint::identify(p, &t, x[0]) {
+                flap.points.push(f);
+            }
         }
         prev = Some(t);
     }
-    line
+    (line, flap)
 }
 
 /// The K values a node at map coordinates `x` (μ, μz, θ0, B1s_w) would

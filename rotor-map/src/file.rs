@@ -27,7 +27,8 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// Bumped whenever the layout or the meaning of a value changes.
 /// 2: in-plane hub-acceleration sensitivities and the trim-line shear.
 /// 3: every value from a periodic solution shot over a blade passage.
-pub const FORMAT_VERSION: u32 = 3;
+/// 4: the blade-element rotor's flap dynamics along the level trims.
+pub const FORMAT_VERSION: u32 = 4;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -142,6 +143,10 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RotorMap, MapError> {
             header.values.len()
         )));
     }
+    header
+        .flap
+        .validate()
+        .map_err(|e| corrupt(format!("header: flap dynamics: {e}")))?;
     if !(header.tip_speed_ft_s > 0.0 && header.load_lag_s > 0.0) {
         return Err(corrupt("tip speed and load lag must be positive".into()));
     }

@@ -4,6 +4,7 @@
 use crate::grid::Axes;
 use crate::layout::*;
 use serde::{Deserialize, Serialize};
+use sim_core::flap_dynamics::FlapDynamics;
 use sim_core::rotor_model::{HubAnswer, HubLoads, HubQuery, RotorSurrogate};
 use sim_core::vec3::Vec3;
 
@@ -38,6 +39,9 @@ pub struct Header {
     pub axes: Axes,
     /// Names of the values stored per node.
     pub values: Vec<String>,
+    /// The blade-element rotor's flap dynamics along the level trims
+    /// (format 4).
+    pub flap: FlapDynamics,
 }
 
 /// A rotor map: the header and, per node, the K tabulated values.
@@ -259,6 +263,10 @@ impl RotorSurrogate for RotorMap {
         self.header.load_lag_s
     }
 
+    fn flap(&self) -> Option<&FlapDynamics> {
+        (!self.header.flap.points.is_empty()).then_some(&self.header.flap)
+    }
+
     fn answer(&self, q: &HubQuery) -> HubAnswer {
         let f = self.frame(q);
         let t = self.interpolate_cells(&f.cells);
@@ -345,6 +353,7 @@ mod tests {
             marched_solves: 0,
             axes,
             values: names(),
+            flap: FlapDynamics::default(),
         };
         RotorMap::new(header, data)
     }

@@ -29,6 +29,7 @@ pub mod controls;
 pub mod dynamics;
 pub mod error;
 pub mod fastmath;
+pub mod flap_dynamics;
 pub mod fuselage;
 pub mod inflow;
 pub mod inputs;

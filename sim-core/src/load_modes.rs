@@ -4,9 +4,11 @@
 //! on its hinges, so each quasi-static load the surrogate answers with is
 //! felt through the mode that carries it (derivations in docs/ROTOR_MAP.md,
 //! "Load dynamics"):
-//! - hub moment and tip-path-plane tilt: the cyclic flap modes;
-//! - in-plane hub force: the cyclic lag modes;
+//! - the in-plane hub force of an in-plane hub acceleration: the cyclic lag
+//!   modes;
 //! - hub yaw moment: the collective lag mode.
+//!
+//! (The flapping has its own model, [`crate::flap_dynamics`].)
 //!
 //! An in-plane pair (x, y) is one complex number w = x + i y in the
 //! non-rotating frame. Each mode is ẅ + C ẇ + K w = K w_qs, and the hub
@@ -44,19 +46,6 @@ pub struct CyclicMode {
 }
 
 impl CyclicMode {
-    /// The cyclic flap modes of hinged blades at rotor speed `omega`:
-    /// C = γΩ/8 − 2iΩ, K = (ν_β² − 1)Ω² − iγΩ²/8, with γΩ/8 = 2/τ for the
-    /// surrogate's load lag τ and ν_β² − 1 = `flap_stiffness`. The hub
-    /// moment is the flapping itself (G = 0).
-    pub fn flap(omega: f64, tau: f64, flap_stiffness: f64) -> CyclicMode {
-        let d = 2.0 / tau;
-        CyclicMode {
-            c: Complex::new(d, -2.0 * omega),
-            k: Complex::new(flap_stiffness * omega * omega, -d * omega),
-            g: Complex::new(0.0, 0.0),
-        }
-    }
-
     /// The cyclic lag modes: C = c' − 2iΩ, K = (ν_ζ² − 1)Ω² − i c'Ω. The
     /// in-plane force a blade passes through its hinge is its lag
     /// restraint and Coriolis force, so the hub feels the cyclic lag and
@@ -154,14 +143,10 @@ mod tests {
             centrifugal: 0.079,
         };
         let t = Complex::new(3.0, -2.0);
-        for m in [
-            CyclicMode::lag(21.0, &hinge),
-            CyclicMode::flap(21.0, 0.1, 0.05),
-        ] {
-            let z = Complex::new(0.0, 0.0);
-            assert_eq!(m.acceleration(t, z, t), z);
-            assert_eq!(m.felt(t, z), t);
-        }
+        let m = CyclicMode::lag(21.0, &hinge);
+        let z = Complex::new(0.0, 0.0);
+        assert_eq!(m.acceleration(t, z, t), z);
+        assert_eq!(m.felt(t, z), t);
         let c = CollectiveMode::lag(21.0, &hinge).expect("stiff hinge");
         assert_eq!(c.acceleration(2.5, 0.0, 2.5), 0.0);
         assert_eq!(c.felt(2.5, 0.0), 2.5);

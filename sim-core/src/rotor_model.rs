@@ -10,6 +10,7 @@
 //! Implementations (the `rotor-map` crate) only implement
 //! [`RotorSurrogate`]; everything else in sim-core takes a [`Rotor`].
 
+use crate::flap_dynamics::FlapDynamics;
 use crate::params::Params;
 use crate::surrogate::SurrogateBody;
 use crate::vec3::Vec3;
@@ -123,6 +124,12 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     /// Time constant (s) with which the hub loads follow their quasi-static
     /// value: the blades' flap response, 16/(γΩ).
     fn load_lag(&self) -> f64;
+    /// The blades' linear flap dynamics along the level trims, if the
+    /// surrogate carries them ([`crate::flap_dynamics`]); without them its
+    /// flap-carried loads are quasi-static.
+    fn flap(&self) -> Option<&FlapDynamics> {
+        None
+    }
 }
 
 /// The blades as the body feels them when it accelerates: their mass and

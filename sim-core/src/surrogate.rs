@@ -6,14 +6,18 @@
 //! their weight acts at the hub. The surrogate supplies everything else the blades do to the
 //! hub (aerodynamics, flapping, the velocity-product and gyroscopic terms of
 //! their periodic motion) as quasi-static loads. A hinged blade passes them
-//! to the hub only as it moves on its hinges, so each is felt through the
-//! mode that carries it ([`crate::load_modes`]: flap response, cyclic flap,
-//! cyclic lag, collective lag): the blade slots of the state hold those
-//! modes, and the first inflow slot the lagged λ_i.
+//! to the hub only as it moves on its hinges: the loads its flapping
+//! carries act at once, with the flapping's departure from its settled
+//! value added ([`crate::flap_dynamics`]); the in-plane answer to the hub's
+//! acceleration and the yaw moment are felt through the lag modes that
+//! carry them ([`crate::load_modes`]). The blade slots of the state hold
+//! those modes and the flap coordinates, the first inflow slot the lagged
+//! λ_i.
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
-use crate::dynamics::{cholesky, put3, substitute, BodyMode, FlightFrame, Outputs, NC};
+use crate::dynamics::{cholesky, put3, BodyMode, FlightFrame, Outputs, NC};
+use crate::flap_dynamics::{N_BODY, N_CONTROLS, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
 use crate::rotor_model::{BladeInertia, HubAnswer, HubLoads, HubQuery, RotorSurrogate};
@@ -23,42 +27,32 @@ use nalgebra::Complex;
 
 /// First state slot of the lagged hub loads (the blade slots, unused here).
 pub const LAGGED: usize = BLADES;
-/// Lagged values: force (3), moment (3), tip-path-plane tilt a1s, b1s (2),
-/// and the in-plane force (x, y) the hub's in-plane acceleration adds (2).
-pub const N_LAGGED: usize = 10;
-const F: usize = 0;
-const M: usize = 3;
-const TILT: usize = 6;
-const INPLANE: usize = 8;
+/// Lagged values: the hub yaw moment, the tip-path-plane tilt a1s, b1s,
+/// and the in-plane force (x, y) the hub's in-plane acceleration adds.
+pub const N_LAGGED: usize = 5;
+const YAW_MOMENT: usize = 0;
+const TILT: usize = 1;
+const INPLANE: usize = 3;
 /// First state slot of the modes' rates.
 pub const RATES: usize = LAGGED + N_LAGGED;
-/// The hub moment (x, y) follows the cyclic flap modes.
-const FLAP_PAIR: (usize, usize) = (M, RATES);
 /// The blades' in-plane answer to an in-plane hub acceleration (their
 /// centre of mass lagging behind) follows the cyclic lag modes.
-const LAG_PAIR: (usize, usize) = (INPLANE, RATES + 2);
+const LAG_PAIR: (usize, usize) = (INPLANE, RATES);
 /// The hub yaw moment follows the collective lag mode.
-const YAW: (usize, usize) = (M + 2, RATES + 4);
-/// Blade slots a surrogate uses: lagged values and the modes' rates.
-pub const N_SLOTS: usize = N_LAGGED + 5;
+const YAW: (usize, usize) = (YAW_MOMENT, RATES + 2);
+/// First state slot of the flap coordinates ([`crate::flap_dynamics`]).
+pub const FLAP: usize = RATES + 3;
+/// Blade slots a surrogate uses: lagged values, the modes' rates, the
+/// flapping.
+pub const N_SLOTS: usize = N_LAGGED + 3 + N_FLAP;
+// The linear model maps 16 blade slots (`linear::to_linear_with`).
+const _: () = assert!(N_SLOTS <= 16);
 
 /// The lagged quantities' quasi-static targets, in state order: `l` with
-/// the hub accelerating, of which `inplane` is the in-plane force that the
-/// hub's inertial acceleration in the plane adds (what the lag modes
-/// carry).
+/// the hub accelerating, and `inplane`, the in-plane force that the hub's
+/// inertial acceleration in the plane adds (what the lag modes carry).
 fn targets(l: &HubLoads, inplane: Vec3) -> [f64; N_LAGGED] {
-    [
-        l.force.x - inplane.x,
-        l.force.y - inplane.y,
-        l.force.z,
-        l.moment.x,
-        l.moment.y,
-        l.moment.z,
-        l.tpp[1],
-        l.tpp[2],
-        inplane.x,
-        inplane.y,
-    ]
+    [l.moment.z, l.tpp[1], l.tpp[2], inplane.x, inplane.y]
 }
 
 /// The pair at slot `k` as one complex number.
@@ -90,9 +84,11 @@ pub struct SurrogateBody {
     /// The modes at the nominal rotor speed and the surrogate's load lag,
     /// formed once (the governed rotor stays at that speed).
     modes: LoadModes,
-    /// Cholesky factor of the mass matrix over (V, ω) in shaft axes, or
-    /// `None` if it is not positive definite (bad inertia data).
-    factor: Option<[[f64; NC]; NC]>,
+    /// The mass matrix over (V, ω) in shaft axes, and whether it is
+    /// positive definite (if not, the inertia data are bad and every
+    /// acceleration is NaN).
+    mass_matrix: [[f64; 6]; 6],
+    positive_definite: bool,
 }
 
 impl SurrogateBody {
@@ -109,6 +105,7 @@ impl SurrogateBody {
             a[k][k] += p.fuselage_mass;
         }
         put3(&mut a, 3, 3, &i_f);
+        let mass_matrix = std::array::from_fn(|r| std::array::from_fn(|c| a[r][c]));
         let (lag_c, lag_k) = p.rotor.lag_restraint(p.physics.lag_damper);
         let flap_stiffness = p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2;
         let lag_hinge = LagHinge {
@@ -122,20 +119,9 @@ impl SurrogateBody {
             mass: p.fuselage_mass + blades.mass,
             flap_stiffness,
             lag_hinge,
-            modes: LoadModes::at(p.rotor.nominal_speed, tau, flap_stiffness, &lag_hinge),
-            factor: cholesky(&mut a, 6).then_some(a),
-        }
-    }
-
-    /// Accelerations (V̇, ω̇ in shaft axes) for generalised forces `rc`;
-    /// NaN if the mass matrix could not be factored.
-    fn accelerations(&self, mut rc: [f64; NC]) -> [f64; NC] {
-        match &self.factor {
-            Some(l) => {
-                substitute(l, &mut rc, 6);
-                rc
-            }
-            None => [f64::NAN; NC],
+            modes: LoadModes::at(p.rotor.nominal_speed, tau, &lag_hinge),
+            mass_matrix,
+            positive_definite: cholesky(&mut a, 6),
         }
     }
 }
@@ -163,33 +149,38 @@ pub fn hub_query(p: &Params, st: &StateVector, pilot: &Stick) -> HubQuery {
 /// Put the lagged loads and inflow of `st` at their quasi-static values for
 /// pilot input `pilot`, unaccelerated (a start with the rotor settled).
 pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurrogate) {
-    let qs = s.loads(&query(&FlightFrame::of(p, st, pilot), st.x[AZIMUTH]));
-    st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs, Vec3::ZERO));
+    let frame = FlightFrame::of(p, st, pilot);
+    let q = query(&frame, st.x[AZIMUTH]);
+    let qs = s.loads(&q);
     st.x[INFLOW] = qs.induced_inflow;
     for k in 1..crate::inflow::MAX_INFLOW_STATES {
         st.x[INFLOW + k] = 0.0;
     }
-    for k in LAGGED + N_LAGGED..N_STATES {
+    for k in LAGGED..N_STATES {
         st.x[k] = 0.0;
+    }
+    st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs, Vec3::ZERO));
+    if let Some(f) = s.flap() {
+        let tip_speed = frame.omega * p.rotor.radius;
+        let (mu, body, stick) = flap_inputs(&frame, st, q.hub_air_velocity, tip_speed);
+        st.x[FLAP..FLAP + N_FLAP].copy_from_slice(&f.settled(mu, &body, &stick));
     }
 }
 
-/// The three load modes at one rotor speed and load lag.
+/// The lag modes at one rotor speed and load lag.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LoadModes {
     omega: f64,
     tau: f64,
-    flap: CyclicMode,
     lag: CyclicMode,
     collective: Option<CollectiveMode>,
 }
 
 impl LoadModes {
-    fn at(omega: f64, tau: f64, flap_stiffness: f64, hinge: &LagHinge) -> LoadModes {
+    fn at(omega: f64, tau: f64, hinge: &LagHinge) -> LoadModes {
         LoadModes {
             omega,
             tau,
-            flap: CyclicMode::flap(omega, tau, flap_stiffness),
             lag: CyclicMode::lag(omega, hinge),
             collective: CollectiveMode::lag(omega, hinge),
         }
@@ -203,7 +194,7 @@ impl SurrogateBody {
         if omega == self.modes.omega && tau == self.modes.tau {
             self.modes
         } else {
-            LoadModes::at(omega, tau, self.flap_stiffness, &self.lag_hinge)
+            LoadModes::at(omega, tau, &self.lag_hinge)
         }
     }
 }
@@ -214,6 +205,93 @@ fn inplane_answer(answer: &HubAnswer, hub: Vec3) -> Vec3 {
     let [ax, ay, ..] = &answer.per_acceleration;
     let f = ax.force * hub.x + ay.force * hub.y;
     Vec3::new(f.x, f.y, 0.0)
+}
+
+/// The loads the hub feels at once, not through a lag mode: the force but
+/// its lag-carried in-plane part, and the moment but its yaw. `turn` is the
+/// inertial in-plane acceleration of a hub turning at constant body-axis
+/// velocity (see `evaluate`).
+fn direct(answer: &HubAnswer, hub: Vec3, angular: Vec3, turn: Vec3) -> (Vec3, Vec3) {
+    let l = answer.accelerated(hub, angular);
+    let f = l.force - inplane_answer(answer, hub + turn);
+    (f, Vec3::new(l.moment.x, l.moment.y, 0.0))
+}
+
+/// ∂(generalised force)/∂(V̇, ω̇) of the direct loads: they follow the
+/// accelerations at once, so the equations of motion solve for both.
+fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
+    let mut j = [[0.0; 6]; 6];
+    let unit = |k: usize| Vec3::from_array(std::array::from_fn(|i| f64::from(u8::from(i == k))));
+    for c in 0..6 {
+        // A unit V̇ moves the hub with it; a unit ω̇ turns it about the cg.
+        let (hub, angular) = if c < 3 {
+            (unit(c), Vec3::ZERO)
+        } else {
+            (unit(c - 3).cross(r_hub), unit(c - 3))
+        };
+        let a = [hub.x, hub.y, hub.z, angular.x, angular.y, angular.z];
+        let mut f = Vec3::ZERO;
+        let mut m = Vec3::ZERO;
+        for (d, k) in answer.per_acceleration.iter().zip(a) {
+            f += d.force * k;
+            m += d.moment * k;
+        }
+        let f = f - inplane_answer(answer, hub);
+        let m = Vec3::new(m.x, m.y, 0.0) + r_hub.cross(f);
+        for r in 0..3 {
+            j[r][c] = f.to_array()[r];
+            j[3 + r][c] = m.to_array()[r];
+        }
+    }
+    j
+}
+
+/// Solve a x = b by Gaussian elimination with partial pivoting; `None` if
+/// `a` is singular.
+fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
+    for c in 0..6 {
+        let piv = (c..6).max_by(|&i, &k| a[i][c].abs().total_cmp(&a[k][c].abs()))?;
+        if a[piv][c] == 0.0 || !a[piv][c].is_finite() {
+            return None;
+        }
+        a.swap(c, piv);
+        b.swap(c, piv);
+        for r in c + 1..6 {
+            let f = a[r][c] / a[c][c];
+            for k in c..6 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for c in (0..6).rev() {
+        let mut v = b[c];
+        for k in c + 1..6 {
+            v -= a[c][k] * b[k];
+        }
+        b[c] = v / a[c][c];
+    }
+    Some(b)
+}
+
+/// What the flapping sees: the advance ratio, the body state (air-relative
+/// velocity, rates, attitude) and the stick, as [`crate::flap_dynamics::FlapDynamics`] takes them.
+fn flap_inputs(
+    frame: &FlightFrame,
+    st: &StateVector,
+    v_air: Vec3,
+    tip_speed: f64,
+) -> (f64, [f64; N_BODY], [f64; N_CONTROLS]) {
+    let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
+    let v = frame.v_b - frame.wind_b;
+    let w = frame.w_b;
+    let (phi, theta, _) = st.euler();
+    let s = frame.stick;
+    (
+        mu,
+        [v.x, v.y, v.z, w.x, w.y, w.z, phi, theta],
+        [s.lon, s.lat, s.ped, s.col],
+    )
 }
 
 /// Time derivative of the state with a surrogate rotor (see
@@ -247,16 +325,13 @@ pub fn evaluate(
     let tip_speed = omega * rot.radius;
     let c_sb = &rot.shaft_from_body;
 
-    // The rotor as the body feels it now: the lagged loads (state), plus
-    // the N/rev part, which does not lag. One answer, its accelerations
-    // applied once they are known.
+    // The rotor as the body feels it now: the quasi-static loads, those a
+    // lag mode carries through it (state), and the N/rev part, which does
+    // not lag. One answer, its accelerations applied once they are known.
     let tau = s.load_lag();
     let lagged = &x[LAGGED..LAGGED + N_LAGGED];
     let LoadModes {
-        flap,
-        lag,
-        collective,
-        ..
+        lag, collective, ..
     } = body.modes_at(omega, tau);
     let q = query(&frame, x[AZIMUTH]);
     let answer = s.answer(&q);
@@ -264,22 +339,24 @@ pub fn evaluate(
         answer.unaccelerated.force_nrev,
         answer.unaccelerated.moment_nrev,
     );
-    // What the hub feels: the lagged values through their modes.
     let mut felt = [0.0; N_LAGGED];
     felt.copy_from_slice(lagged);
-    for (k, rate, mode) in [
-        (FLAP_PAIR.0, FLAP_PAIR.1, &flap),
-        (LAG_PAIR.0, LAG_PAIR.1, &lag),
-    ] {
-        put_pair(&mut felt, k, mode.felt(pair(lagged, k), pair(x, rate)));
-    }
+    put_pair(
+        &mut felt,
+        LAG_PAIR.0,
+        lag.felt(pair(lagged, LAG_PAIR.0), pair(x, LAG_PAIR.1)),
+    );
     if let Some(c) = &collective {
         felt[YAW.0] = c.felt(lagged[YAW.0], x[YAW.1]);
     }
+    // The blades lag behind the hub's whole inertial acceleration in the
+    // plane, the turn's ω × V_hub included (the rate sensitivities hold
+    // that part of the quasi-static answer): it moves to the lag modes.
+    let turn = w_s.cross(v_s + w_s.cross(r_hub));
     let lam_i = x[INFLOW];
     let inplane = Vec3::new(felt[INPLANE], felt[INPLANE + 1], 0.0);
-    let hub_f = Vec3::new(felt[F], felt[F + 1], felt[F + 2]) + inplane + f_nrev;
-    let hub_m = Vec3::new(felt[M], felt[M + 1], felt[M + 2]) + m_nrev;
+    let lag_f = inplane + f_nrev;
+    let lag_m = Vec3::new(0.0, 0.0, felt[YAW_MOMENT]) + m_nrev;
     let v_air = q.hub_air_velocity;
     let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
     let mu_z = v_air.z / tip_speed;
@@ -304,62 +381,96 @@ pub fn evaluate(
         AirframeLoads::default()
     };
 
-    // Fuselage plus rigid rotor about the cg (shaft axes). The rotor's
-    // velocity-product terms are in the surrogate's loads.
+    // Fuselage plus rigid rotor about the cg (shaft axes), the direct loads
+    // unaccelerated. The rotor's velocity-product terms are in the
+    // surrogate's loads.
     let i_f = &body.fuselage_inertia;
     let f_af = c_sb.mul_vec(af.force);
     let m_af = c_sb.mul_vec(af.moment);
-    let fv = g_s * body.mass + f_af + hub_f - w_s.cross(v_s) * p.fuselage_mass;
-    let fw = m_af + hub_m + r_hub.cross(hub_f) + body.blades.first_moment.cross(g_s)
+    let (f0, m0) = direct(&answer, Vec3::ZERO, Vec3::ZERO, turn);
+    let fv = g_s * body.mass + f_af + f0 + lag_f - w_s.cross(v_s) * p.fuselage_mass;
+    let fw = m_af + m0 + lag_m + r_hub.cross(f0 + lag_f) + body.blades.first_moment.cross(g_s)
         - w_s.cross(i_f.mul_vec(w_s));
-    let mut rc = [0.0; NC];
+    let mut rc = [0.0; 6];
     rc[..3].copy_from_slice(&fv.to_array());
     rc[3..6].copy_from_slice(&fw.to_array());
-    let core = match mode {
-        BodyMode::Clamped => [0.0; NC],
-        BodyMode::Accelerating(acc) => {
-            let mut c = [0.0; NC];
-            c[..6].copy_from_slice(&acc);
-            c
+    // The quasi-static accelerations: (M − J) a = rc, the direct loads'
+    // own answer J to the accelerations included.
+    let quasi_static = match mode {
+        BodyMode::Clamped => [0.0; 6],
+        BodyMode::Accelerating(acc) => acc,
+        _ => {
+            let j = direct_jacobian(&answer, r_hub);
+            let m: [[f64; 6]; 6] =
+                std::array::from_fn(|r| std::array::from_fn(|c| body.mass_matrix[r][c] - j[r][c]));
+            match body.positive_definite {
+                true => solve6(m, rc).unwrap_or([f64::NAN; 6]),
+                false => [f64::NAN; 6],
+            }
         }
-        _ => body.accelerations(rc),
     };
-    // The quasi-static loads the lagged ones follow, for this motion and
-    // this acceleration (which the lagged loads produced: no loop).
+    // The flapping's departure from its settled value adds to them.
+    let (mu_f, body_f, stick_f) = flap_inputs(&frame, st, v_air, tip_speed);
+    let flapping = s
+        .flap()
+        .map(|f| f.answer(mu_f, &body_f, &stick_f, &x[FLAP..FLAP + N_FLAP]));
+    let mut core = quasi_static;
+    if let (Some(fa), BodyMode::Free | BodyMode::Held) = (&flapping, mode) {
+        let dv = c_sb.mul_vec(Vec3::from_array([0, 1, 2].map(|i| fa.acceleration[i])));
+        let dw = c_sb.mul_vec(Vec3::from_array([3, 4, 5].map(|i| fa.acceleration[i])));
+        for k in 0..3 {
+            core[k] += dv.to_array()[k];
+            core[3 + k] += dw.to_array()[k];
+        }
+    }
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
     let hub_acc = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
+    // The quasi-static loads the lagged ones follow, for this motion and
+    // this acceleration (which the lagged loads produced: no loop).
     let qs = answer.accelerated(hub_acc, wdot_s);
-    // The blades lag behind the hub's whole inertial acceleration in the
-    // plane, the turn's ω × V_hub included (the rate sensitivities hold
-    // that part of the quasi-static answer): it moves to the lag modes.
-    let inplane = inplane_answer(&answer, hub_acc + w_s.cross(v_s + w_s.cross(r_hub)));
-    let target = targets(&qs, inplane);
+    let target = targets(&qs, inplane_answer(&answer, hub_acc + turn));
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
-    let wdot_b = c_sb.tmul_vec(Vec3::new(core[3], core[4], core[5]));
+    let wdot_b = c_sb.tmul_vec(wdot_s);
 
     let mut dx = [0.0; N_STATES];
     frame.kinematics(p, x, mode, vdot_b, wdot_b, &mut dx);
-    for k in 0..N_LAGGED {
+    for k in [TILT, TILT + 1] {
         dx[LAGGED + k] = (target[k] - lagged[k]) / tau;
     }
-    // The pairs and the yaw moment follow their modes (load_modes.rs).
-    for (k, rate, mode) in [
-        (FLAP_PAIR.0, FLAP_PAIR.1, &flap),
-        (LAG_PAIR.0, LAG_PAIR.1, &lag),
-    ] {
-        let wdot = pair(x, rate);
-        put_pair(&mut dx, LAGGED + k, wdot);
-        let wddot = mode.acceleration(pair(lagged, k), wdot, pair(&target, k));
-        put_pair(&mut dx, rate, wddot);
+    // The pair and the yaw moment follow their modes (load_modes.rs).
+    let (k, rate) = LAG_PAIR;
+    let wdot = pair(x, rate);
+    put_pair(&mut dx, LAGGED + k, wdot);
+    put_pair(
+        &mut dx,
+        rate,
+        lag.acceleration(pair(lagged, k), wdot, pair(&target, k)),
+    );
+    let (k, rate) = YAW;
+    match &collective {
+        Some(c) => {
+            dx[LAGGED + k] = x[rate];
+            dx[rate] = c.acceleration(lagged[k], x[rate], target[k]);
+        }
+        None => dx[LAGGED + k] = (target[k] - lagged[k]) / tau,
     }
-    if let Some(c) = &collective {
-        let (k, rate) = YAW;
-        dx[LAGGED + k] = x[rate];
-        dx[rate] = c.acceleration(lagged[k], x[rate], target[k]);
+    if let Some(fa) = &flapping {
+        dx[FLAP..FLAP + N_FLAP].copy_from_slice(&fa.rate);
     }
     dx[INFLOW] = (qs.induced_inflow - lam_i) / tau;
 
     if let Some(o) = out {
+        // What the hub feels: the direct loads at the quasi-static
+        // accelerations, the lag-carried ones, and the flapping's
+        // transient, M (a − a_qs) (force, and moment about the hub).
+        let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
+        let (fd, md) = direct(&answer, qa(0) + qa(3).cross(r_hub), qa(3), turn);
+        let da: [f64; 6] = std::array::from_fn(|i| core[i] - quasi_static[i]);
+        let mf = |r: usize| -> f64 { (0..6).map(|c| body.mass_matrix[r][c] * da[c]).sum() };
+        let df = Vec3::new(mf(0), mf(1), mf(2));
+        let dm = Vec3::new(mf(3), mf(4), mf(5)) - r_hub.cross(df);
+        let hub_f = fd + lag_f + df;
+        let hub_m = md + lag_m + dm;
         // The drive answers what the lag hinges pass: the shaft torque's
         // transient is the yaw moment's, opposite.
         let shaft_torque = qs.shaft_torque - (felt[YAW.0] - target[YAW.0]);
