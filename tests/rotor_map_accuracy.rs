@@ -109,7 +109,7 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // nodes were shot periodic, session 5: 0.53 %, from biased values.)
     assert!(worst_torque < 2.5, "{worst_torque}");
     // The two impulses stay inside the short-term bands for 5 s, n_z
-    // included: the lagged loads follow the flap response (a quasi-static
+    // included: the loads follow the blades' flapping (a quasi-static
     // rotor misses the one-frame impulse's n_z, see tests/analysis.rs).
     for name in ["long-impulse", "lat-impulse"] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
@@ -117,11 +117,12 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     }
     // The 1 in lateral step and the pedal doublet leave the bands once the
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
-    // issue 6; the check must say so, not hide it. With the cyclic loads on
-    // the flap modes and the values shot periodic the lateral step stays
-    // inside for its first 2.2 s (1.8 s marched, 0.25 s with a first-order
-    // lag). With the blade-element flap dynamics the doublet stays inside
-    // for 1.44 s (0.27 s with the loads on their own filters).
+    // issue 6; the check must say so, not hide it. With the values shot
+    // periodic and the blade-element flap dynamics the lateral step stays
+    // inside for its first 2.21 s (session 6, flap-carried loads on their
+    // own filters: 2.30 s; marched values 1.8 s; a first-order lag 0.25 s)
+    // and the doublet for 1.44 s (session 6: 0.27 s, in the roll-rate dip
+    // the filters could not make).
     for (name, inside_s) in [("lat-step", 2.1), ("pedal-doublet", 1.3)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp

@@ -137,6 +137,32 @@ pub(crate) fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) ->
     true
 }
 
+/// Solve the 6×6 system `a x = b` by Gaussian elimination with partial
+/// pivoting; `None` when singular.
+pub(crate) fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
+    for c in 0..6 {
+        let p = (c..6).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if !(a[p][c].abs() > 1e-14) {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        for r in c + 1..6 {
+            let f = a[r][c] / a[c][c];
+            for k in c..6 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 6];
+    for r in (0..6).rev() {
+        let s: f64 = (r + 1..6).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (b[r] - s) / a[r][r];
+    }
+    Some(x)
+}
+
 /// Factor `a = L Lᵀ` in place (L in the lower triangle, leading n×n).
 /// Returns false if `a` is not positive definite.
 pub(crate) fn cholesky(a: &mut [[f64; NC]; NC], n: usize) -> bool {
@@ -759,4 +785,31 @@ pub fn energy_and_momentum(p: &Params, st: &StateVector) -> (f64, Vec3, Vec3) {
     let lin_e = c_eb.mul_vec(c_sb.tmul_vec(lin));
     let ang_e = c_eb.mul_vec(c_sb.tmul_vec(ang)) + st.vec3(POS).cross(lin_e);
     (ke, ang_e, lin_e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve6_solves() {
+        let mut a = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                a[i][j] = if i == j {
+                    4.0
+                } else {
+                    1.0 / (1.0 + (i + 2 * j) as f64)
+                };
+            }
+        }
+        let x = [1.0, -2.0, 0.5, 3.0, -1.0, 2.0];
+        let b: Vec<f64> = (0..6)
+            .map(|i| (0..6).map(|j| a[i][j] * x[j]).sum())
+            .collect();
+        let y = solve6(a, b.try_into().unwrap()).unwrap();
+        for k in 0..6 {
+            assert!((y[k] - x[k]).abs() < 1e-12);
+        }
+    }
 }

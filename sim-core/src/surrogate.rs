@@ -16,7 +16,7 @@
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
-use crate::dynamics::{cholesky, put3, BodyMode, FlightFrame, Outputs, NC};
+use crate::dynamics::{cholesky, put3, solve6, BodyMode, FlightFrame, Outputs, NC};
 use crate::flap_dynamics::{N_BODY, N_CONTROLS, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
@@ -244,34 +244,6 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
         }
     }
     j
-}
-
-/// Solve a x = b by Gaussian elimination with partial pivoting; `None` if
-/// `a` is singular.
-fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
-    for c in 0..6 {
-        let piv = (c..6).max_by(|&i, &k| a[i][c].abs().total_cmp(&a[k][c].abs()))?;
-        if a[piv][c] == 0.0 || !a[piv][c].is_finite() {
-            return None;
-        }
-        a.swap(c, piv);
-        b.swap(c, piv);
-        for r in c + 1..6 {
-            let f = a[r][c] / a[c][c];
-            for k in c..6 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    for c in (0..6).rev() {
-        let mut v = b[c];
-        for k in c + 1..6 {
-            v -= a[c][k] * b[k];
-        }
-        b[c] = v / a[c][c];
-    }
-    Some(b)
 }
 
 /// What the flapping sees: the advance ratio, the body state (air-relative

@@ -11,7 +11,7 @@
 //! the result.
 
 use crate::controls::Stick;
-use crate::dynamics::BodyMode;
+use crate::dynamics::{solve6, BodyMode};
 use crate::model::Model;
 use crate::params::Params;
 use crate::state::*;
@@ -246,32 +246,6 @@ fn max_abs(r: &[f64; 6]) -> f64 {
     r.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
-/// Solve the 6×6 system `a x = b` by Gaussian elimination with partial
-/// pivoting; `None` when singular.
-fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
-    for c in 0..6 {
-        let p = (c..6).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if !(a[p][c].abs() > 1e-14) {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..6 {
-            let f = a[r][c] / a[c][c];
-            for k in c..6 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 6];
-    for r in (0..6).rev() {
-        let s: f64 = (r + 1..6).map(|k| a[r][k] * x[k]).sum();
-        x[r] = (b[r] - s) / a[r][r];
-    }
-    Some(x)
-}
-
 /// Bounds of each unknown: attitude ±45°, sticks at their stops.
 fn bounds(p: &Params) -> [(f64, f64); 6] {
     let r = &p.rigging;
@@ -390,15 +364,22 @@ pub fn trim(
     let mut message = None;
     let mut converged = max_abs(&r) < opts.tolerance;
     let mut iterations = 0;
-    let jacobian = |ev: &mut Evaluator, x: &[f64; 6], r: &[f64; 6], rotor: &StateVector| {
+    // Finite-difference steps, in turn, for a Jacobian whose Newton step
+    // the line search rejected: a residual that is only piecewise smooth
+    // (a rotor map's multilinear cells) has a different slope on each side
+    // of a cell face, and a difference across the face points the wrong way.
+    const STEPS: [f64; 4] = [1.0, -1.0, 0.125, -0.125];
+    let mut fd = 0;
+    let jacobian = |ev: &mut Evaluator, x: &[f64; 6], r: &[f64; 6], rotor: &StateVector, k: f64| {
         let mut j = [[0.0; 6]; 6];
         for c in 0..6 {
             let mut xp = *x;
+            let d = k * delta[c];
             // Step away from a bound rather than through it.
-            let d = if x[c] + delta[c] > lim[c].1 {
-                -delta[c]
+            let d = if x[c] + d > lim[c].1 || x[c] + d < lim[c].0 {
+                -d
             } else {
-                delta[c]
+                d
             };
             xp[c] += d;
             let (rp, _) = ev.residual(&xp, rotor, opts.settle_revs);
@@ -416,7 +397,7 @@ pub fn trim(
         }
         iterations += 1;
         if !have_jac {
-            jac = jacobian(&mut ev, &x, &r, &rotor);
+            jac = jacobian(&mut ev, &x, &r, &rotor, STEPS[fd]);
             have_jac = true;
             jac_fd = true;
         }
@@ -460,6 +441,7 @@ pub fn trim(
                     }
                 }
                 jac_fd = false;
+                fd = 0;
                 x = xn;
                 r = rn;
                 rotor = sn;
@@ -485,6 +467,11 @@ pub fn trim(
                 rotor = sn;
                 have_jac = false;
                 converged = max_abs(&r) < opts.tolerance;
+            }
+            // Still none: difference the other way, then closer.
+            None if fd + 1 < STEPS.len() => {
+                fd += 1;
+                have_jac = false;
             }
             None => {
                 message = Some("no step along the Newton direction reduces the residual".into());
@@ -564,31 +551,4 @@ pub fn trimmed_model(params: &Params, t: &TrimResult) -> Model {
     let mut m = Model::new(p);
     m.set_state(t.state);
     m
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn solve6_solves() {
-        let mut a = [[0.0; 6]; 6];
-        for i in 0..6 {
-            for j in 0..6 {
-                a[i][j] = if i == j {
-                    4.0
-                } else {
-                    1.0 / (1.0 + (i + 2 * j) as f64)
-                };
-            }
-        }
-        let x = [1.0, -2.0, 0.5, 3.0, -1.0, 2.0];
-        let b: Vec<f64> = (0..6)
-            .map(|i| (0..6).map(|j| a[i][j] * x[j]).sum())
-            .collect();
-        let y = solve6(a, b.try_into().unwrap()).unwrap();
-        for k in 0..6 {
-            assert!((y[k] - x[k]).abs() < 1e-12);
-        }
-    }
 }
