@@ -122,8 +122,8 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
 
 #[test]
 fn issue6_every_command_flies_the_map() {
-    // 5 nodes per axis: on the format-3 maps of 6 to 8 nodes the 115 kt
-    // trim stalls in its line search (docs/ROTOR_MAP.md, *Known limits*).
+    // 5 nodes per axis: on maps of 6 to 8 nodes the 110–120 kt trims stall
+    // in their line search (docs/ROTOR_MAP.md, *Known limits*).
     let map = coarse_map("every", "5");
     let m = map.to_str().unwrap();
     let csv_be = tmp("every", "be.csv");
@@ -182,6 +182,13 @@ fn issue6_every_command_flies_the_map() {
         s.contains("rotor map") && !s.contains("blade-element rotor:") && !s.contains("speed-up"),
         "{s}"
     );
+    // `info` says what the map carries: the flap dynamics identified at the
+    // level trims of its μ nodes (0, 0.05, 0.14, 0.26; the 0.4 one does
+    // not trim).
+    let o = rotorlab(&["rotor-map", "info", m]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(s.contains("flap dynamics from 4 level trims"), "{s}");
     // A map has no blade states for a 10-DOF model, and says so.
     let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
     assert_eq!(o.status.code(), Some(1));

@@ -129,3 +129,28 @@ fn issue6_a_map_from_another_config_is_refused() {
     assert!(!p.rotor_model.is_blade_element());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn issue6_a_damaged_flap_table_is_refused() {
+    let (map, _) = tiny();
+    // The 2-node map trims only at its hover node: one point.
+    assert_eq!(map.header.flap.points.len(), 1);
+    let mut twice = map.clone();
+    let p = twice.header.flap.points[0].clone();
+    twice.header.flap.points.push(p);
+    match decode(&file::encode(&twice)) {
+        Err(MapError::Corrupt { why, .. }) => {
+            assert!(
+                why.contains("flap dynamics") && why.contains("point 1"),
+                "{why}"
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut nan = map.clone();
+    nan.header.flap.points[0].a_ff[2][3] = f64::NAN;
+    assert!(matches!(
+        decode(&file::encode(&nan)),
+        Err(MapError::Corrupt { .. })
+    ));
+}

@@ -119,8 +119,18 @@ pub fn info(a: &InfoArgs) -> Result<String> {
     let mut p = sim_core::config::load(&a.config)?;
     let map = rotor_map::install(&mut p, &a.map, &a.config)?;
     let h = &map.header;
+    let pts = &h.flap.points;
+    let flap = match (pts.first(), pts.last()) {
+        (Some(a), Some(b)) => format!(
+            "flap dynamics from {} level trims, μ {:.3} to {:.3} (held beyond)",
+            pts.len(),
+            a.mu,
+            b.mu
+        ),
+        _ => "no flap dynamics: the flapping is quasi-static".to_string(),
+    };
     Ok(format!(
-        "{}\nvehicle {}, built at {:.0} ft (ρ {:.6} slug/ft³), Ω {:.3} rad/s, Lock number {:.2}, load lag {:.4} s\n{} values per node, {} bytes in memory",
+        "{}\nvehicle {}, built at {:.0} ft (ρ {:.6} slug/ft³), Ω {:.3} rad/s, Lock number {:.2}, load lag {:.4} s\n{} values per node, {} bytes in memory\n{flap}; {} solves marched instead of shot, {} nodes filled",
         sim_core::RotorSurrogate::describe(map.as_ref()),
         h.vehicle,
         h.altitude_ft,
@@ -129,6 +139,8 @@ pub fn info(a: &InfoArgs) -> Result<String> {
         h.lock_number,
         h.load_lag_s,
         h.values.len(),
-        map.data_bytes()
+        map.data_bytes(),
+        h.marched_solves,
+        h.filled_nodes,
     ))
 }
