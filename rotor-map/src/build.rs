@@ -37,7 +37,28 @@ pub const MARCH_REVS: usize = 12;
 /// many revolutions and averaged over one (an estimate; such nodes sit far
 /// outside the flight envelope, at the table's corners).
 pub const CORNER_REVS: usize = 2;
+/// Revolutions a marched solve averages (a shot one averages its last
+/// blade passage).
 pub const AVERAGE_REVS: usize = 2;
+
+/// Where a node's solve starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Start {
+    /// The neighbouring node's periodic state: `SETTLE_REVS` marched.
+    Neighbour,
+    /// Cold (the first node of a slice, or a retry): `COLD_REVS` marched,
+    /// the collective lag mode hastened to its equilibrium on the way.
+    Cold,
+}
+
+impl Start {
+    fn revs(self) -> usize {
+        match self {
+            Start::Neighbour => SETTLE_REVS,
+            Start::Cold => COLD_REVS,
+        }
+    }
+}
 /// Values sampled per step: the NQ quantities and the loads' N/rev parts.
 const NS: usize = NQ + 2 * NLOADS;
 /// Central-difference steps: cyclic (rad), hub rates (rad/s).
@@ -270,9 +291,8 @@ impl Rig {
             }
         }
         let (settle, average) = match (self.method, lin) {
-            (Method::March(revs), _) => (revs, AVERAGE_REVS),
-            (Method::Shoot, Some(_)) => (MARCH_REVS, AVERAGE_REVS),
             (Method::Shoot, None) => (CORNER_REVS, 1),
+            _ => (self.march_revs(), AVERAGE_REVS),
         };
         if self.method == Method::Shoot {
             *marched += 1;
@@ -281,18 +301,26 @@ impl Rig {
         Ok((mean, passage.pack(m.state())))
     }
 
-    /// All K values of one node, starting from `from` after `settle`
-    /// revolutions of marching; returns the node's periodic state for the
-    /// next node and how many of its solves fell back to marching.
+    /// Revolutions a solve marches when it is not shot.
+    fn march_revs(&self) -> usize {
+        match self.method {
+            Method::March(revs) => revs,
+            Method::Shoot => MARCH_REVS,
+        }
+    }
+
+    /// All K values of one node, starting from `from` (see [`Start`]);
+    /// returns the node's periodic state for the next node and how many of
+    /// its solves fell back to marching.
     fn node(
         &self,
         m: &mut Model,
         from: &StateVector,
         pt: &Point,
-        settle: usize,
+        start: Start,
     ) -> Result<([f64; K], StateVector, usize), String> {
         let mut marched = 0;
-        self.settle(m, from, pt, settle, settle == COLD_REVS)?;
+        self.settle(m, from, pt, start.revs(), start == Start::Cold)?;
         let start = *m.state();
         let passage = Passage::of(m);
         let sample = |m: &Model| self.sample(m);
@@ -317,11 +345,7 @@ impl Rig {
                 if self.method == Method::Shoot {
                     marched += 1;
                 }
-                let revs = match self.method {
-                    Method::March(revs) => revs,
-                    Method::Shoot => MARCH_REVS,
-                };
-                let all = self.march(m, &start, pt, revs, AVERAGE_REVS)?;
+                let all = self.march(m, &start, pt, self.march_revs(), AVERAGE_REVS)?;
                 (all, *m.state())
             }
         };
@@ -538,7 +562,7 @@ pub fn build(
         lock_number: lock,
         load_lag_s: 16.0 / (lock * rot.nominal_speed),
         settle_revs: SETTLE_REVS,
-        average_revs: AVERAGE_REVS,
+        march_average_revs: AVERAGE_REVS,
         filled_nodes: filled,
         marched_solves: marched,
         axes,
@@ -594,7 +618,7 @@ pub fn reference(p: &Params, x: [f64; 4], method: Method) -> Result<[f64; K], Ma
     m.set_body_mode(BodyMode::Clamped);
     let cold = *m.state();
     let pt = Point::at(x);
-    rig.node(&mut m, &cold, &pt, COLD_REVS)
+    rig.node(&mut m, &cold, &pt, Start::Cold)
         .map(|(v, ..)| v)
         .map_err(|reason| MapError::BuildDiverged {
             node: 0,
@@ -638,7 +662,7 @@ fn slice(
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
     let mut from = *m.state();
-    let mut settle = COLD_REVS;
+    let mut start = Start::Cold;
     let mut out = vec![0.0; r.mu_z * r.collective * r.cyclic * K];
     let mut failed = Vec::new();
     let mut marched = 0;
@@ -659,16 +683,16 @@ fn slice(
                 let n = axes.index(i, j, k, l);
                 let local = n - axes.index(i, 0, 0, 0);
                 // From the neighbour's periodic state, or else from cold.
-                let solved = rig.node(&mut m, &from, &pt, settle).or_else(|_| {
+                let solved = rig.node(&mut m, &from, &pt, start).or_else(|_| {
                     let cold = *Model::new(rig.params.clone()).state();
-                    rig.node(&mut m, &cold, &pt, COLD_REVS)
+                    rig.node(&mut m, &cold, &pt, Start::Cold)
                 });
                 match solved {
                     Ok((v, periodic, n_marched)) => {
                         out[local * K..(local + 1) * K].copy_from_slice(&v);
                         from = periodic;
                         marched += n_marched;
-                        settle = SETTLE_REVS;
+                        start = Start::Neighbour;
                     }
                     Err(reason) => failed.push(Failed {
                         local,

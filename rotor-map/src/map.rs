@@ -26,9 +26,10 @@ pub struct Header {
     pub lock_number: f64,
     pub load_lag_s: f64,
     /// Revolutions marched from the neighbouring node before the periodic
-    /// solution is shot, and averaged where a solve had to march instead.
+    /// solution is shot, and averaged where a solve had to march instead
+    /// (a shot solve averages its last blade passage).
     pub settle_revs: usize,
-    pub average_revs: usize,
+    pub march_average_revs: usize,
     /// Nodes where the blade-element rotor could not run (past its lag
     /// stop, deep in stall at the table's corners), filled from the
     /// nearest node on their cyclic line.
@@ -348,7 +349,7 @@ mod tests {
             lock_number: 8.0,
             load_lag_s: 0.1,
             settle_revs: 0,
-            average_revs: 0,
+            march_average_revs: 0,
             filled_nodes: 0,
             marched_solves: 0,
             axes,
