@@ -161,8 +161,8 @@ pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurr
     }
     st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs, Vec3::ZERO));
     if let Some(f) = s.flap() {
-        let tip_speed = frame.omega * p.rotor.radius;
-        let (mu, body, stick) = flap_inputs(&frame, st, q.hub_air_velocity, tip_speed);
+        let mu = advance_ratio(q.hub_air_velocity, frame.omega * p.rotor.radius);
+        let (body, stick) = flap_inputs(&frame, st);
         st.x[FLAP..FLAP + N_FLAP].copy_from_slice(&f.settled(mu, &body, &stick));
     }
 }
@@ -246,21 +246,21 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
     j
 }
 
-/// What the flapping sees: the advance ratio, the body state (air-relative
-/// velocity, rates, attitude) and the stick, as [`crate::flap_dynamics::FlapDynamics`] takes them.
-fn flap_inputs(
-    frame: &FlightFrame,
-    st: &StateVector,
-    v_air: Vec3,
-    tip_speed: f64,
-) -> (f64, [f64; N_BODY], [f64; N_CONTROLS]) {
-    let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
+/// In-plane advance ratio of a hub moving through the air at `v_air`
+/// (shaft axes).
+fn advance_ratio(v_air: Vec3, tip_speed: f64) -> f64 {
+    (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed
+}
+
+/// What the flapping sees: the body state (air-relative velocity, rates,
+/// attitude) and the stick, as [`crate::flap_dynamics::FlapDynamics`] takes
+/// them.
+fn flap_inputs(frame: &FlightFrame, st: &StateVector) -> ([f64; N_BODY], [f64; N_CONTROLS]) {
     let v = frame.v_b - frame.wind_b;
     let w = frame.w_b;
     let (phi, theta, _) = st.euler();
     let s = frame.stick;
     (
-        mu,
         [v.x, v.y, v.z, w.x, w.y, w.z, phi, theta],
         [s.lon, s.lat, s.ped, s.col],
     )
@@ -330,7 +330,7 @@ pub fn evaluate(
     let lag_f = inplane + f_nrev;
     let lag_m = Vec3::new(0.0, 0.0, felt[YAW_MOMENT]) + m_nrev;
     let v_air = q.hub_air_velocity;
-    let mu = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed;
+    let mu = advance_ratio(v_air, tip_speed);
     let mu_z = v_air.z / tip_speed;
     let wake_skew = mu.atan2(mu_z + lam_i);
 
@@ -375,17 +375,18 @@ pub fn evaluate(
             let j = direct_jacobian(&answer, r_hub);
             let m: [[f64; 6]; 6] =
                 std::array::from_fn(|r| std::array::from_fn(|c| body.mass_matrix[r][c] - j[r][c]));
-            match body.positive_definite {
-                true => solve6(m, rc).unwrap_or([f64::NAN; 6]),
-                false => [f64::NAN; 6],
+            if body.positive_definite {
+                solve6(m, rc).unwrap_or([f64::NAN; 6])
+            } else {
+                [f64::NAN; 6]
             }
         }
     };
     // The flapping's departure from its settled value adds to them.
-    let (mu_f, body_f, stick_f) = flap_inputs(&frame, st, v_air, tip_speed);
-    let flapping = s
-        .flap()
-        .map(|f| f.answer(mu_f, &body_f, &stick_f, &x[FLAP..FLAP + N_FLAP]));
+    let flapping = s.flap().map(|f| {
+        let (body_f, stick_f) = flap_inputs(&frame, st);
+        f.answer(mu, &body_f, &stick_f, &x[FLAP..FLAP + N_FLAP])
+    });
     let mut core = quasi_static;
     if let (Some(fa), BodyMode::Free | BodyMode::Held) = (&flapping, mode) {
         let dv = c_sb.mul_vec(Vec3::from_array([0, 1, 2].map(|i| fa.acceleration[i])));
@@ -398,7 +399,7 @@ pub fn evaluate(
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
     let hub_acc = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
     // The quasi-static loads the lagged ones follow, for this motion and
-    // this acceleration (which the lagged loads produced: no loop).
+    // this acceleration (solved above; the lagged ones only follow).
     let qs = answer.accelerated(hub_acc, wdot_s);
     let target = targets(&qs, inplane_answer(&answer, hub_acc + turn));
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
