@@ -3,22 +3,14 @@
 //! from a Jacobian differenced across a face points the wrong way; the trim
 //! then differences the other way, and closer, before it gives up.
 
-use rotor_map::{file, ConfigId, Resolution};
+mod common;
+
 use sim_core::trim::{trim, TrimCondition, TrimOptions};
-use std::path::PathBuf;
 use std::sync::Arc;
 
 #[test]
 fn issue6_a_7_node_map_trims_to_110_kt() {
-    let cfg = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml");
-    let text = std::fs::read(&cfg).unwrap();
-    let mut p = sim_core::config::load(&cfg).unwrap();
-    let id = ConfigId {
-        file: "configs/psh.toml".into(),
-        sha256: file::sha256_hex(&text),
-    };
-    let r: Resolution = "7".parse().unwrap();
-    let map = rotor_map::build(&p, &id, &r, 2, &|_, _| {}).unwrap();
+    let (mut p, map) = common::psh_and_map("7");
     p.rotor_model = sim_core::Rotor::surrogate(&p, Arc::new(map));
     let mut prev = None;
     // As `rotorlab trim --speeds 0:110:5` does: each trim from the last.

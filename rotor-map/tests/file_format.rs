@@ -1,23 +1,16 @@
 //! Issue 6: a map file is versioned, checksummed and tied to its config;
 //! anything else is refused with a typed error, never a panic.
 
-use rotor_map::{file, ConfigId, MapError, Resolution};
-use std::path::{Path, PathBuf};
+mod common;
 
-fn config() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml")
-}
+use rotor_map::{file, MapError};
+use std::path::Path;
+
+use common::config;
 
 /// A 2-node-per-axis map of PSH (16 nodes, well under a second).
 fn tiny() -> (rotor_map::RotorMap, Vec<u8>) {
-    let text = std::fs::read(config()).unwrap();
-    let p = sim_core::config::load(&config()).unwrap();
-    let id = ConfigId {
-        file: "configs/psh.toml".into(),
-        sha256: file::sha256_hex(&text),
-    };
-    let map =
-        rotor_map::build(&p, &id, &"2".parse::<Resolution>().unwrap(), 2, &|_, _| {}).unwrap();
+    let (_, map) = common::psh_and_map("2");
     let bytes = file::encode(&map);
     (map, bytes)
 }

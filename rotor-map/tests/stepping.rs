@@ -3,21 +3,13 @@
 //! repeats the original bit for bit, and a fresh run from the same start
 //! gives the same states.
 
-use rotor_map::{file, ConfigId, Resolution};
+mod common;
+
 use sim_core::{Model, Stick};
-use std::path::PathBuf;
 use std::sync::Arc;
 
 fn model() -> Model {
-    let cfg = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml");
-    let text = std::fs::read(&cfg).unwrap();
-    let mut p = sim_core::config::load(&cfg).unwrap();
-    let id = ConfigId {
-        file: "configs/psh.toml".into(),
-        sha256: file::sha256_hex(&text),
-    };
-    let map =
-        rotor_map::build(&p, &id, &"3".parse::<Resolution>().unwrap(), 2, &|_, _| {}).unwrap();
+    let (mut p, map) = common::psh_and_map("3");
     p.rotor_model = sim_core::Rotor::surrogate(&p, Arc::new(map));
     Model::new(p)
 }
