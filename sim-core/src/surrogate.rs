@@ -213,8 +213,14 @@ fn inplane_answer(answer: &HubAnswer, hub: Vec3) -> Vec3 {
 /// velocity (see `evaluate`).
 fn direct(answer: &HubAnswer, hub: Vec3, angular: Vec3, turn: Vec3) -> (Vec3, Vec3) {
     let l = answer.accelerated(hub, angular);
-    let f = l.force - inplane_answer(answer, hub + turn);
-    (f, Vec3::new(l.moment.x, l.moment.y, 0.0))
+    direct_part(l.force, l.moment, inplane_answer(answer, hub + turn))
+}
+
+/// Of a force and moment, the part the hub feels at once: the force less
+/// the `inplane` part the lag modes carry, the moment less its yaw (the
+/// collective lag mode carries that).
+fn direct_part(force: Vec3, moment: Vec3, inplane: Vec3) -> (Vec3, Vec3) {
+    (force - inplane, Vec3::new(moment.x, moment.y, 0.0))
 }
 
 /// ∂(generalised force)/∂(V̇, ω̇) of the direct loads: they follow the
@@ -236,8 +242,8 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
             f += d.force * k;
             m += d.moment * k;
         }
-        let f = f - inplane_answer(answer, hub);
-        let m = Vec3::new(m.x, m.y, 0.0) + r_hub.cross(f);
+        let (f, m) = direct_part(f, m, inplane_answer(answer, hub));
+        let m = m + r_hub.cross(f);
         for r in 0..3 {
             j[r][c] = f.to_array()[r];
             j[3 + r][c] = m.to_array()[r];
