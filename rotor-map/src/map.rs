@@ -186,20 +186,53 @@ impl WindFrame {
     }
 }
 
-/// out += Σ_c w_c · table[start_c ..], corner by corner. The same
-/// multiplies and adds in the same order whatever the vector width, so the
-/// AVX2 build gives bit-identical answers.
+/// out += Σ_c w_c · table[start_c ..]. Each value's sum runs over the
+/// corners in order, so the result does not depend on how many values are
+/// summed at once: the AVX2 build gives bit-identical answers. The values
+/// go in blocks whose partial sums stay in registers while the corners
+/// stream past; a block of 32 is eight independent chains of additions,
+/// enough to keep the adder busy (a corner at a time would load and store
+/// `out` sixteen times, one value at a time wait on each addition).
 #[inline(always)]
 fn weighted_sum(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
-    let n = out.len();
+    // The corners that count (a cell's face has weight 0 on the far side).
+    let mut live = [(0usize, 0.0f64); 16];
+    let mut m = 0;
     for (&s, &w) in starts.iter().zip(weights) {
-        if w == 0.0 {
-            continue;
-        }
-        for (o, &v) in out.iter_mut().zip(&table[s..s + n]) {
-            *o += w * v;
+        if w != 0.0 {
+            live[m] = (s, w);
+            m += 1;
         }
     }
+    let live = &live[..m];
+    let mut i = 0;
+    i = blocks::<32>(table, live, out, i);
+    i = blocks::<8>(table, live, out, i);
+    blocks::<1>(table, live, out, i);
+}
+
+/// [`weighted_sum`] over whole blocks of `B` values from value `i` on;
+/// returns where they end.
+#[inline(always)]
+fn blocks<const B: usize>(
+    table: &[f64],
+    live: &[(usize, f64)],
+    out: &mut [f64],
+    mut i: usize,
+) -> usize {
+    while i + B <= out.len() {
+        let mut acc = [0.0; B];
+        acc.copy_from_slice(&out[i..i + B]);
+        for &(s, w) in live {
+            let v = &table[s + i..s + i + B];
+            for k in 0..B {
+                acc[k] += w * v[k];
+            }
+        }
+        out[i..i + B].copy_from_slice(&acc);
+        i += B;
+    }
+    i
 }
 
 /// [`weighted_sum`] compiled for AVX2 (four values per instruction).
