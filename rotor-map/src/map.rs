@@ -130,8 +130,9 @@ impl RotorMap {
         }
         let out = &mut out[range.clone()];
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above).
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX2 and FMA (checked just above).
             unsafe { weighted_sum_avx2(&self.table, &starts, &weights, out) };
             return;
         }
@@ -187,8 +188,10 @@ impl WindFrame {
 }
 
 /// out += Σ_c w_c · table[start_c ..]. Each value's sum runs over the
-/// corners in order, so the result does not depend on how many values are
-/// summed at once: the AVX2 build gives bit-identical answers. The values
+/// corners in order, each term a fused multiply-add (one rounding, the
+/// same in hardware and in software), so the result does not depend on how
+/// many values are summed at once or on the CPU: the AVX2 build gives
+/// bit-identical answers. The values
 /// go in blocks whose partial sums stay in registers while the corners
 /// stream past; a block of 32 is eight independent chains of additions,
 /// enough to keep the adder busy (a corner at a time would load and store
@@ -226,7 +229,7 @@ fn blocks<const B: usize>(
         for &(s, w) in live {
             let v = &table[s + i..s + i + B];
             for k in 0..B {
-                acc[k] += w * v[k];
+                acc[k] = w.mul_add(v[k], acc[k]);
             }
         }
         out[i..i + B].copy_from_slice(&acc);
@@ -235,9 +238,10 @@ fn blocks<const B: usize>(
     i
 }
 
-/// [`weighted_sum`] compiled for AVX2 (four values per instruction).
+/// [`weighted_sum`] compiled for AVX2 and FMA (four values per
+/// instruction).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn weighted_sum_avx2(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
     weighted_sum(table, starts, weights, out)
 }

@@ -138,27 +138,79 @@ pub(crate) fn solve_spd(a: &mut [[f64; NC]; NC], b: &mut [f64; NC], n: usize) ->
 }
 
 /// Solve the 6×6 system `a x = b` by Gaussian elimination with partial
-/// pivoting; `None` when singular.
+/// pivoting; `None` when singular or not finite. On the surrogate model's
+/// every step, so written as plain loops (of equal magnitudes the last row
+/// is the pivot).
 pub(crate) fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> Option<[f64; 6]> {
     for c in 0..6 {
-        let p = (c..6).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if !(a[p][c].abs() > 1e-14) {
+        let mut p = c;
+        let mut big = a[c][c].abs();
+        let mut finite = big.is_finite();
+        for (r, row) in a.iter().enumerate().skip(c + 1) {
+            let m = row[c].abs();
+            finite &= m.is_finite();
+            if m >= big {
+                big = m;
+                p = r;
+            }
+        }
+        if !(finite && big > 1e-14) {
             return None;
         }
         a.swap(c, p);
         b.swap(c, p);
+        let pivot = a[c];
         for r in c + 1..6 {
-            let f = a[r][c] / a[c][c];
+            let f = a[r][c] / pivot[c];
             for k in c..6 {
-                a[r][k] -= f * a[c][k];
+                a[r][k] -= f * pivot[k];
             }
             b[r] -= f * b[c];
         }
     }
     let mut x = [0.0; 6];
     for r in (0..6).rev() {
-        let s: f64 = (r + 1..6).map(|k| a[r][k] * x[k]).sum();
+        let mut s = 0.0;
+        for k in r + 1..6 {
+            s += a[r][k] * x[k];
+        }
         x[r] = (b[r] - s) / a[r][r];
+    }
+    Some(x)
+}
+
+/// Solve `a x = b` for a 6×6 `a` close to symmetric positive definite
+/// (the surrogate body's mass matrix less the direct loads' small answer
+/// to the accelerations) by elimination without row exchanges, which such
+/// a matrix does not need and which cost the surrogate model's every step
+/// a third of its solve. Falls back to [`solve6`] when a pivot is not
+/// clearly positive; `None` when singular.
+pub(crate) fn solve6_near_spd(a: [[f64; 6]; 6], b: [f64; 6]) -> Option<[f64; 6]> {
+    let mut u = a;
+    let mut y = b;
+    for c in 0..6 {
+        let d = u[c][c];
+        if !(d > 1e-9 * a[c][c].abs()) || !d.is_finite() {
+            return solve6(a, b);
+        }
+        let inv = 1.0 / d;
+        let pivot = u[c];
+        for r in c + 1..6 {
+            let f = u[r][c] * inv;
+            for k in c + 1..6 {
+                u[r][k] -= f * pivot[k];
+            }
+            y[r] -= f * y[c];
+        }
+        u[c][c] = inv;
+    }
+    let mut x = [0.0; 6];
+    for r in (0..6).rev() {
+        let mut s = y[r];
+        for k in r + 1..6 {
+            s -= u[r][k] * x[k];
+        }
+        x[r] = s * u[r][r];
     }
     Some(x)
 }
@@ -793,23 +845,43 @@ mod tests {
 
     #[test]
     fn solve6_solves() {
-        let mut a = [[0.0; 6]; 6];
-        for i in 0..6 {
-            for j in 0..6 {
-                a[i][j] = if i == j {
-                    4.0
-                } else {
-                    1.0 / (1.0 + (i + 2 * j) as f64)
-                };
+        let (a, x, b) = system(4.0);
+        for y in [solve6(a, b), solve6_near_spd(a, b)] {
+            let y = y.unwrap();
+            for k in 0..6 {
+                assert!((y[k] - x[k]).abs() < 1e-12, "{y:?}");
             }
         }
+    }
+
+    /// A 6×6 system with `diag` on the diagonal, its solution and right side.
+    fn system(diag: f64) -> ([[f64; 6]; 6], [f64; 6], [f64; 6]) {
+        let a: [[f64; 6]; 6] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i == j {
+                    diag
+                } else {
+                    1.0 / (1.0 + (i + 2 * j) as f64)
+                }
+            })
+        });
         let x = [1.0, -2.0, 0.5, 3.0, -1.0, 2.0];
-        let b: Vec<f64> = (0..6)
-            .map(|i| (0..6).map(|j| a[i][j] * x[j]).sum())
-            .collect();
-        let y = solve6(a, b.try_into().unwrap()).unwrap();
+        let b = std::array::from_fn(|i| (0..6).map(|j| a[i][j] * x[j]).sum());
+        (a, x, b)
+    }
+
+    #[test]
+    fn the_unpivoted_solve_falls_back_where_it_needs_row_exchanges() {
+        // A zero diagonal: elimination without row exchanges would divide
+        // by zero.
+        let (a, x, b) = system(0.0);
+        let y = solve6_near_spd(a, b).unwrap();
+        assert_eq!(Some(y), solve6(a, b));
         for k in 0..6 {
-            assert!((y[k] - x[k]).abs() < 1e-12);
+            assert!((y[k] - x[k]).abs() < 1e-9, "{y:?}");
         }
+        let mut nan = a;
+        nan[2][3] = f64::NAN;
+        assert!(solve6(nan, b).is_none());
     }
 }

@@ -185,21 +185,23 @@ impl Model {
             return Ok(());
         }
         let dt = self.params.dt();
-        let (next, history) = if self.params.rotor_model.is_blade_element() {
-            (
-                rk4(&self.params, &self.state, u, self.mode, dt),
-                History::default(),
-            )
+        let mut next = *self.state();
+        let derivative = if self.params.rotor_model.is_blade_element() {
+            next = rk4(&self.params, &self.state, u, self.mode, dt);
+            None
         } else {
-            adams_bashforth(&self.params, &self.state, &self.history, u, self.mode, dt)
+            let f = evaluate(&self.params, &self.state, u, self.mode, None);
+            adams_bashforth_into(&mut next, &f, &self.history, dt);
+            Some(f)
         };
-        let next = StateVector {
-            time: (self.frame + 1) as f64 * dt,
-            ..normalise(next)
-        };
+        normalise(&mut next);
+        next.time = (self.frame + 1) as f64 * dt;
         check_envelope(&self.params, &next, &self.envelope)?;
         self.state = next;
-        self.history = history;
+        match derivative {
+            Some(f) => self.history.push(f),
+            None => self.history = History::default(),
+        }
         self.frame += 1;
         self.last_input = *u;
         Ok(())
@@ -246,54 +248,50 @@ pub fn rk4(p: &Params, s: &StateVector, u: &Stick, mode: BodyMode, dt: f64) -> S
     out
 }
 
-/// One third-order Adams–Bashforth step,
+/// One third-order Adams–Bashforth update of `x` (the state at the
+/// step's start) with its derivative `f` there, in place:
 /// x' = x + dt (23 f(x) − 16 f₋₁ + 5 f₋₂)/12, from the derivatives at the
-/// start of the last two steps (AB2, then Euler, with fewer). Returns the
-/// new state and the next step's history. AB3 is stable on the imaginary
-/// axis up to |λ| dt = 0.72, which the surrogate's lightly damped advancing
-/// lag mode (≈ 0.44 at 24 steps per revolution) needs; AB2 is not.
-pub fn adams_bashforth(
-    p: &Params,
-    s: &StateVector,
-    history: &History,
-    u: &Stick,
-    mode: BodyMode,
-    dt: f64,
-) -> (StateVector, History) {
-    let f = evaluate(p, s, u, mode, None);
-    let mut out = *s;
+/// start of the last two steps (AB2, then Euler, with fewer). AB3 is stable
+/// on the imaginary axis up to |λ| dt = 0.72, which the surrogate's lightly
+/// damped advancing lag mode (≈ 0.44 at 24 steps per revolution) needs;
+/// AB2 is not.
+fn adams_bashforth_into(x: &mut StateVector, f: &[f64; N_STATES], history: &History, dt: f64) {
+    let x = &mut x.x;
     match (&history.last, &history.before) {
         (Some(g), Some(h)) => {
             for i in 0..N_STATES {
-                out.x[i] = s.x[i] + dt * (23.0 * f[i] - 16.0 * g[i] + 5.0 * h[i]) / 12.0;
+                x[i] += dt * (23.0 * f[i] - 16.0 * g[i] + 5.0 * h[i]) / 12.0;
             }
         }
         (Some(g), None) => {
             for i in 0..N_STATES {
-                out.x[i] = s.x[i] + dt * (1.5 * f[i] - 0.5 * g[i]);
+                x[i] += dt * (1.5 * f[i] - 0.5 * g[i]);
             }
         }
         _ => {
             for i in 0..N_STATES {
-                out.x[i] = s.x[i] + dt * f[i];
+                x[i] += dt * f[i];
             }
         }
     }
-    let next = History {
-        last: Some(f),
-        before: history.last,
-    };
-    (out, next)
 }
 
-fn normalise(mut s: StateVector) -> StateVector {
+impl History {
+    /// The derivative at the start of the step just taken becomes the
+    /// last; the last, the one before.
+    fn push(&mut self, f: [f64; N_STATES]) {
+        self.before = self.last.replace(f);
+    }
+}
+
+/// Unit quaternion, blade-1 azimuth in [0, 2π).
+fn normalise(s: &mut StateVector) {
     let q = s.quat().normalized();
     s.set_quat(q);
     let tau = std::f64::consts::TAU;
     if s.x[AZIMUTH] >= tau {
         s.x[AZIMUTH] -= tau;
     }
-    s
 }
 
 fn check_envelope(p: &Params, s: &StateVector, env: &Envelope) -> Result<(), StepError> {

@@ -16,7 +16,7 @@
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
-use crate::dynamics::{cholesky, put3, solve6, BodyMode, FlightFrame, Outputs, NC};
+use crate::dynamics::{cholesky, put3, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC};
 use crate::flap_dynamics::{N_BODY, N_CONTROLS, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
@@ -382,7 +382,7 @@ pub fn evaluate(
             let m: [[f64; 6]; 6] =
                 std::array::from_fn(|r| std::array::from_fn(|c| body.mass_matrix[r][c] - j[r][c]));
             if body.positive_definite {
-                solve6(m, rc).unwrap_or([f64::NAN; 6])
+                solve6_near_spd(m, rc).unwrap_or([f64::NAN; 6])
             } else {
                 [f64::NAN; 6]
             }
