@@ -40,11 +40,15 @@ pub struct BenchArgs {
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchFigures {
     pub rotor: String,
+    /// Steps taken, both kinds of chunk.
     pub steps: u64,
+    /// From the chunks timed as a whole (no clock reads between steps).
     pub steps_per_second: f64,
     pub step_us_mean: f64,
+    /// From the chunks timed step by step (each includes a clock read).
     pub step_us_p50: f64,
     pub step_us_p99: f64,
+    /// Sim seconds per wall second, from the chunks timed as a whole.
     pub realtime_factor: f64,
     pub resets: u64,
 }
@@ -66,11 +70,20 @@ pub struct BenchReport {
 }
 
 /// A model stepped from a fixed state, restored every so often.
+///
+/// Reading the clock costs about 25 ns here, a few per cent of a map
+/// model's step, so the mean comes from chunks timed as a whole and the
+/// percentiles from chunks timed step by step, the two kinds alternating.
 struct Runner {
     m: Model,
     start: sim_core::Snapshot,
+    /// Per-step times (µs), for the percentiles.
     samples: Vec<f64>,
+    /// Steps and wall time (µs) of the chunks timed as a whole.
+    whole_steps: u64,
+    whole_us: f64,
     resets: u64,
+    chunks: u64,
 }
 
 impl Runner {
@@ -80,36 +93,56 @@ impl Runner {
             start: m.snapshot(),
             m,
             samples: Vec::with_capacity(1 << 20),
+            whole_steps: 0,
+            whole_us: 0.0,
             resets: 0,
+            chunks: 0,
         }
     }
 
+    /// 100 steps, timed step by step or (every other chunk) as a whole.
     fn chunk(&mut self, reset_every: u64) {
+        const STEPS: u64 = 100;
         let u = Stick::default();
-        for _ in 0..100 {
-            let s = Instant::now();
+        let per_step = self.chunks.is_multiple_of(2);
+        self.chunks += 1;
+        let whole = Instant::now();
+        for _ in 0..STEPS {
+            let s = per_step.then(Instant::now);
             let r = self.m.step(&u);
-            self.samples.push(s.elapsed().as_secs_f64() * 1e6);
+            if let Some(s) = s {
+                self.samples.push(s.elapsed().as_secs_f64() * 1e6);
+            }
+            // A restore is rare and cheap (a copy); it stays in the time.
             if r.is_err() || self.m.frame().is_multiple_of(reset_every.max(1)) {
                 self.m.restore(&self.start);
                 self.resets += 1;
             }
         }
+        if !per_step {
+            self.whole_us += whole.elapsed().as_secs_f64() * 1e6;
+            self.whole_steps += STEPS;
+        }
     }
 
     fn figures(mut self, dt: f64) -> BenchFigures {
-        let wall_us: f64 = self.samples.iter().sum();
         let n = self.samples.len();
         self.samples.sort_by(f64::total_cmp);
-        let pct = |q: f64| self.samples[((n - 1) as f64 * q) as usize];
+        let pct = |q: f64| {
+            self.samples
+                .get(((n.max(1) - 1) as f64 * q) as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        let (steps, wall_us) = (self.whole_steps as f64, self.whole_us);
         BenchFigures {
             rotor: self.m.params().rotor_model.describe(),
-            steps: n as u64,
-            steps_per_second: n as f64 / (wall_us * 1e-6),
-            step_us_mean: wall_us / n as f64,
+            steps: self.whole_steps + n as u64,
+            steps_per_second: steps / (wall_us * 1e-6),
+            step_us_mean: wall_us / steps,
             step_us_p50: pct(0.5),
             step_us_p99: pct(0.99),
-            realtime_factor: n as f64 * dt / (wall_us * 1e-6),
+            realtime_factor: steps * dt / (wall_us * 1e-6),
             resets: self.resets,
         }
     }
@@ -135,7 +168,10 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
     let spr = p.steps_per_rev;
     let mut runners: Vec<Runner> = std::iter::once(Runner::new(p)).chain(reference).collect();
     let t0 = Instant::now();
-    while t0.elapsed().as_secs_f64() < a.seconds {
+    // At least one chunk of each kind, however short the run.
+    let mut rounds = 0;
+    while rounds < 2 || t0.elapsed().as_secs_f64() < a.seconds {
+        rounds += 1;
         for r in runners.iter_mut() {
             r.chunk(a.reset_every);
         }
