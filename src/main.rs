@@ -248,7 +248,10 @@ fn main() -> Result<()> {
         Command::Bench(a) => {
             let r = bench::run(&a)?;
             println!("{} steps/rev (dt {:.3} ms)", r.steps_per_rev, r.dt_s * 1e3);
-            for f in std::iter::once(&r.figures).chain(r.blade_element.iter()) {
+            let all = std::iter::once(&r.figures)
+                .chain(r.blade_element.iter())
+                .chain(r.ceiling.iter());
+            for f in all {
                 println!(
                     "  {}: {:.0} steps/s, mean {:.3} µs, p50 {:.3} µs, p99 {:.3} µs, {:.0}× real time",
                     f.rotor,
@@ -261,6 +264,12 @@ fn main() -> Result<()> {
             }
             if let (Some(m), Some(p50)) = (r.speedup_mean, r.speedup_p50) {
                 println!("  map speed-up per step (same run): {m:.2}× mean, {p50:.2}× median");
+            }
+            if let Some(c) = r.ceiling_speedup_mean {
+                println!(
+                    "  ceiling (any surrogate, same run): {c:.2}× mean; the map reaches {:.0} % of it",
+                    100.0 * r.speedup_mean.unwrap_or(f64::NAN) / c
+                );
             }
         }
     }

@@ -182,6 +182,29 @@ fn issue6_every_command_flies_the_map() {
         s.contains("rotor map") && !s.contains("blade-element rotor:") && !s.contains("speed-up"),
         "{s}"
     );
+    // --ceiling steps the model on a constant surrogate beside them.
+    let o = rotorlab(&[
+        "bench",
+        "--seconds",
+        "0.3",
+        "--ceiling",
+        "--rotor",
+        "map",
+        m,
+    ]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        s.contains("constant surrogate") && s.contains("ceiling (any surrogate"),
+        "{s}"
+    );
+    let o = rotorlab(&["bench", "--seconds", "0.3", "--ceiling"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--ceiling needs a rotor map"),
+        "{}",
+        stderr(&o)
+    );
     // `info` says what the map carries: the flap dynamics identified at the
     // level trims of its μ nodes (0, 0.05, 0.14, 0.26; the 0.4 one does
     // not trim).

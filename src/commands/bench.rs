@@ -8,8 +8,10 @@
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
+use sim_core::rotor_model::{HubAnswer, HubQuery, RotorSurrogate};
 use sim_core::{Model, Stick};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Debug, Clone, clap::Args)]
@@ -34,6 +36,12 @@ pub struct BenchArgs {
     /// profiling the map model alone; no ratio is reported).
     #[arg(long)]
     pub alone: bool,
+    /// With a rotor map: also step the same model on a surrogate that
+    /// answers one constant (the map's answer at the start, no flap
+    /// dynamics). That is everything but the rotor lookup: its speed-up is
+    /// the most any surrogate could give this model.
+    #[arg(long, conflicts_with = "alone")]
+    pub ceiling: bool,
 }
 
 /// One model's figures.
@@ -67,6 +75,46 @@ pub struct BenchReport {
     /// Blade-element cost over map cost per step (mean and median).
     pub speedup_mean: Option<f64>,
     pub speedup_p50: Option<f64>,
+    /// With `--ceiling`: the model on a constant surrogate, and the
+    /// blade-element cost over its cost (mean).
+    pub ceiling: Option<BenchFigures>,
+    pub ceiling_speedup_mean: Option<f64>,
+}
+
+/// A surrogate that answers the same loads whatever it is asked: the
+/// model around the rotor, with the rotor's own cost taken out.
+#[derive(Debug)]
+struct Frozen {
+    answer: HubAnswer,
+    load_lag: f64,
+}
+
+impl RotorSurrogate for Frozen {
+    fn describe(&self) -> String {
+        "constant surrogate (the ceiling)".into()
+    }
+    fn answer(&self, _q: &HubQuery) -> HubAnswer {
+        self.answer
+    }
+    fn load_lag(&self) -> f64 {
+        self.load_lag
+    }
+}
+
+/// Vehicle `p` on a [`Frozen`] copy of its surrogate's answer at the start.
+fn frozen(p: &sim_core::Params) -> Option<sim_core::Params> {
+    let sim_core::Rotor::Surrogate { surrogate, .. } = &p.rotor_model else {
+        return None;
+    };
+    let start = Model::new(p.clone());
+    let q = sim_core::surrogate::hub_query(p, start.state(), &Stick::default());
+    let f = Frozen {
+        answer: surrogate.answer(&q),
+        load_lag: surrogate.load_lag(),
+    };
+    let mut c = p.clone();
+    c.rotor_model = sim_core::Rotor::surrogate(&c, Arc::new(f));
+    Some(c)
 }
 
 /// A model stepped from a fixed state, restored every so often.
@@ -164,9 +212,16 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         b.rotor_model = sim_core::Rotor::BladeElement;
         Runner::new(b)
     });
+    let ceiling = a.ceiling.then(|| frozen(&p).map(Runner::new)).flatten();
+    if a.ceiling && ceiling.is_none() {
+        bail!("--ceiling needs a rotor map (--rotor map FILE)");
+    }
     let dt = p.dt();
     let spr = p.steps_per_rev;
-    let mut runners: Vec<Runner> = std::iter::once(Runner::new(p)).chain(reference).collect();
+    let mut runners: Vec<Runner> = std::iter::once(Runner::new(p))
+        .chain(reference)
+        .chain(ceiling)
+        .collect();
     let t0 = Instant::now();
     // At least one chunk of each kind, however short the run.
     let mut rounds = 0;
@@ -182,6 +237,7 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         .next()
         .ok_or_else(|| anyhow::anyhow!("no model was stepped"))?;
     let blade_element = figs.next();
+    let ceiling = figs.next();
     let report = BenchReport {
         config: a.config.display().to_string(),
         steps_per_rev: spr,
@@ -193,8 +249,13 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         speedup_p50: blade_element
             .as_ref()
             .map(|b| b.step_us_p50 / figures.step_us_p50),
+        ceiling_speedup_mean: blade_element
+            .as_ref()
+            .zip(ceiling.as_ref())
+            .map(|(b, c)| b.step_us_mean / c.step_us_mean),
         figures,
         blade_element,
+        ceiling,
     };
     if let Some(path) = &a.json {
         std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
