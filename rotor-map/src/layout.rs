@@ -42,6 +42,56 @@ pub const FIRST_ACCELERATION: usize = 4;
 /// Values per node.
 pub const K: usize = SENS + SENSITIVITIES.len() * NQ;
 
+/// Whether value `i` (file order) serves only the outputs: the
+/// aerodynamic thrust and torque, the shaft torque and the coning, and
+/// their sensitivities. The equations of motion never read them, so a step
+/// that computes no outputs leaves them out of its lookup.
+pub const fn output_only(i: usize) -> bool {
+    let q = if i < NQ {
+        i
+    } else if i < SENS {
+        return false;
+    } else {
+        (i - SENS) % NQ
+    };
+    matches!(q, 6..=9)
+}
+
+/// Values the equations of motion read (the rest are [`output_only`]).
+pub const N_DYNAMIC: usize = K - 4 * (1 + SENSITIVITIES.len());
+
+/// Where the map keeps each value in memory: the `N_DYNAMIC` values the
+/// equations of motion read first, then the output-only ones, each group
+/// in file order. `MEMORY_ORDER[m]` is the file index at memory place `m`.
+pub const MEMORY_ORDER: [usize; K] = {
+    let mut order = [0; K];
+    let (mut hot, mut cold) = (0, N_DYNAMIC);
+    let mut i = 0;
+    while i < K {
+        if output_only(i) {
+            order[cold] = i;
+            cold += 1;
+        } else {
+            order[hot] = i;
+            hot += 1;
+        }
+        i += 1;
+    }
+    assert!(hot == N_DYNAMIC && cold == K);
+    order
+};
+
+/// The inverse of [`MEMORY_ORDER`]: the memory place of file index `i`.
+pub const MEMORY_PLACE: [usize; K] = {
+    let mut place = [0; K];
+    let mut m = 0;
+    while m < K {
+        place[MEMORY_ORDER[m]] = m;
+        m += 1;
+    }
+    place
+};
+
 /// Names of all K stored values, for the file header.
 pub fn names() -> Vec<String> {
     let mut v: Vec<String> = QUANTITIES.iter().map(|s| s.to_string()).collect();
@@ -56,8 +106,32 @@ pub fn names() -> Vec<String> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn names_cover_every_value() {
-        assert_eq!(super::names().len(), super::K);
+        assert_eq!(names().len(), K);
+    }
+
+    #[test]
+    fn output_only_values_are_the_thrust_torques_and_coning() {
+        let names = names();
+        let cold: Vec<&str> = (0..K)
+            .filter(|&i| output_only(i))
+            .map(|i| names[i].as_str())
+            .collect();
+        assert_eq!(cold.len(), K - N_DYNAMIC);
+        assert!(cold.iter().all(|n| [
+            "thrust_lb",
+            "aero_torque_ftlb",
+            "shaft_torque_ftlb",
+            "tpp_a0_rad"
+        ]
+        .iter()
+        .any(|q| n.starts_with(q) || n.starts_with(&format!("d_{q}_")))));
+        for i in 0..K {
+            assert_eq!(MEMORY_ORDER[MEMORY_PLACE[i]], i);
+            assert_eq!(MEMORY_PLACE[i] < N_DYNAMIC, !output_only(i));
+        }
     }
 }

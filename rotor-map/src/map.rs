@@ -49,6 +49,7 @@ pub struct Header {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorMap {
     pub header: Header,
+    /// Node after node, each node's values in [`MEMORY_ORDER`].
     pub(crate) table: Vec<f64>,
     /// Where it was read from, for messages.
     pub(crate) source: Option<String>,
@@ -64,22 +65,33 @@ impl RotorMap {
     /// A map from its header and `nodes × K` tabulated values (which must
     /// match the header's axes; [`crate::file::decode`] checks that).
     pub fn new(header: Header, data: Vec<f64>) -> RotorMap {
+        let table = data
+            .chunks(K)
+            .flat_map(|node| {
+                MEMORY_ORDER
+                    .iter()
+                    .map(|&i| node.get(i).copied().unwrap_or(f64::NAN))
+            })
+            .collect();
         RotorMap {
             header,
-            table: data,
+            table,
             source: None,
         }
     }
 
     /// The K tabulated values, node after node (what the file stores).
     pub fn tabulated(&self) -> impl Iterator<Item = f64> + '_ {
-        self.table.iter().copied()
+        self.table
+            .chunks(K)
+            .flat_map(|node| MEMORY_PLACE.iter().map(|&m| node[m]))
     }
 
-    /// The values of node (i, j, k, l) in memory.
-    pub fn node(&self, i: usize, j: usize, k: usize, l: usize) -> &[f64] {
+    /// The K values of node (i, j, k, l), in file order.
+    pub fn node(&self, i: usize, j: usize, k: usize, l: usize) -> [f64; K] {
         let n = self.header.axes.index(i, j, k, l);
-        &self.table[n * K..(n + 1) * K]
+        let node = &self.table[n * K..(n + 1) * K];
+        std::array::from_fn(|i| node[MEMORY_PLACE[i]])
     }
 
     /// Size of the table in memory (bytes).
@@ -93,13 +105,22 @@ impl RotorMap {
     /// longitudinal stick at 10 kt against 0.06 % without, and cost a
     /// third more values per lookup, so it went.)
     pub fn interpolate(&self, x: [f64; 4]) -> [f64; K] {
-        self.interpolate_cells(&self.header.axes.locate(x))
+        self.interpolate_cells(&self.header.axes.locate(x), Needed::All)
     }
 
-    /// [`RotorMap::interpolate`] at a located point.
-    fn interpolate_cells(&self, cells: &[(usize, f64); 4]) -> [f64; K] {
+    /// [`RotorMap::interpolate`] at a located point, in file order; the
+    /// output-only values are left zero unless `needed` is `All`.
+    fn interpolate_cells(&self, cells: &[(usize, f64); 4], needed: Needed) -> [f64; K] {
+        let n = match needed {
+            Needed::All => K,
+            Needed::Dynamics => N_DYNAMIC,
+        };
+        let mut sums = [0.0; K];
+        self.accumulate(cells, 0..n, &mut sums);
         let mut out = [0.0; K];
-        self.accumulate(cells, 0..K, &mut out);
+        for (&s, &i) in sums.iter().zip(&MEMORY_ORDER).take(n) {
+            out[i] = s;
+        }
         out
     }
 
@@ -152,6 +173,14 @@ impl RotorMap {
             w,
         }
     }
+}
+
+/// Which values a lookup sums.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Needed {
+    All,
+    /// Only those the equations of motion read ([`output_only`]).
+    Dynamics,
 }
 
 /// A query in the hub-wind frame: the shaft axes turned about the shaft
@@ -306,8 +335,19 @@ impl RotorSurrogate for RotorMap {
     }
 
     fn answer(&self, q: &HubQuery) -> HubAnswer {
+        self.answer_with(q, Needed::All)
+    }
+
+    fn answer_dynamics(&self, q: &HubQuery) -> HubAnswer {
+        self.answer_with(q, Needed::Dynamics)
+    }
+}
+
+impl RotorMap {
+    /// The answer to `q` from the `needed` values.
+    fn answer_with(&self, q: &HubQuery, needed: Needed) -> HubAnswer {
         let f = self.frame(q);
-        let t = self.interpolate_cells(&f.cells);
+        let t = self.interpolate_cells(&f.cells, needed);
         let (c, s) = (f.w.c, f.w.s);
         let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
         // The motion's sensitivities, in wind axes.
@@ -354,6 +394,11 @@ mod tests {
 
     /// A map whose every value is the same function of the four axes.
     fn synthetic(f: impl Fn([f64; 4]) -> f64) -> RotorMap {
+        synthetic_by_value(|x, _| f(x))
+    }
+
+    /// A map whose value `i` is `f(x, i)`.
+    fn synthetic_by_value(f: impl Fn([f64; 4], usize) -> f64) -> RotorMap {
         let axes = Axes {
             mu: vec![0.0, 0.05, 0.15, 0.3, 0.4],
             mu_z: vec![-0.05, 0.0, 0.02, 0.1],
@@ -368,7 +413,7 @@ mod tests {
                 for k in 0..r.collective {
                     for l in 0..r.cyclic {
                         let x = [axes.mu[i], axes.mu_z[j], axes.collective[k], axes.cyclic[l]];
-                        data.extend(std::iter::repeat_n(f(x), K));
+                        data.extend((0..K).map(|i| f(x, i)));
                     }
                 }
             }
@@ -413,6 +458,51 @@ mod tests {
             let v = m.interpolate(x);
             assert!((v[0] - f(x)).abs() < 1e-12, "{x:?}: {} vs {}", v[0], f(x));
         }
+    }
+
+    #[test]
+    fn the_dynamics_answer_is_the_full_answer_less_the_output_only_values() {
+        let m = synthetic_by_value(|x, i| {
+            (1.0 + i as f64 * 0.37).sin() * (1.0 + x[0] - 2.0 * x[1] + x[2] * x[3])
+        });
+        let q = HubQuery {
+            hub_air_velocity: Vec3::new(-100.0, 20.0, 5.0),
+            rates: Vec3::new(0.1, -0.2, 0.05),
+            collective: 0.12,
+            a1s: 0.02,
+            b1s: -0.03,
+            azimuth: 1.1,
+            ..HubQuery::default()
+        };
+        let (all, dynamics) = (m.answer(&q), m.answer_dynamics(&q));
+        let read = |l: &HubLoads| {
+            (
+                l.force,
+                l.moment,
+                l.force_nrev,
+                l.moment_nrev,
+                l.tpp[1],
+                l.tpp[2],
+                l.induced_inflow,
+            )
+        };
+        let only = |l: &HubLoads| [l.thrust, l.aero_torque, l.shaft_torque, l.tpp[0]];
+        for (a, d) in std::iter::once((&all.unaccelerated, &dynamics.unaccelerated))
+            .chain(all.per_acceleration.iter().zip(&dynamics.per_acceleration))
+        {
+            assert_eq!(read(a), read(d));
+            assert_eq!(only(d), [0.0; 4]);
+        }
+        assert!(only(&all.unaccelerated).iter().all(|v| *v != 0.0));
+    }
+
+    #[test]
+    fn the_file_order_survives_the_memory_order() {
+        let m = synthetic_by_value(|x, i| i as f64 + x[0]);
+        let node = m.node(1, 2, 3, 4);
+        assert!((0..K).all(|i| node[i] == i as f64 + m.header.axes.mu[1]));
+        let again = RotorMap::new(m.header.clone(), m.tabulated().collect());
+        assert_eq!(again, m);
     }
 
     #[test]

@@ -116,6 +116,13 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     /// Quasi-static hub loads for the query's motion and swashplate, with
     /// the accelerations left open (the query's are ignored).
     fn answer(&self, q: &HubQuery) -> HubAnswer;
+    /// [`RotorSurrogate::answer`] for a step that computes no outputs: the
+    /// quantities only outputs read (the aerodynamic thrust and torque, the
+    /// shaft torque and the coning `tpp[0]`) may be left out. Everything
+    /// else must be bit-identical to `answer`.
+    fn answer_dynamics(&self, q: &HubQuery) -> HubAnswer {
+        self.answer(q)
+    }
     /// Quasi-static hub loads for the query, accelerations included.
     fn loads(&self, q: &HubQuery) -> HubLoads {
         self.answer(q)

@@ -312,7 +312,11 @@ pub fn evaluate(
         lag, collective, ..
     } = body.modes_at(omega, tau);
     let q = query(&frame, x[AZIMUTH]);
-    let answer = s.answer(&q);
+    let answer = if out.is_some() {
+        s.answer(&q)
+    } else {
+        s.answer_dynamics(&q)
+    };
     let (f_nrev, m_nrev) = (
         answer.unaccelerated.force_nrev,
         answer.unaccelerated.moment_nrev,

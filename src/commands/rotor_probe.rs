@@ -77,14 +77,16 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     };
     let axes = &map.header.axes;
     let cells = axes.locate(x);
-    let corner = |c: usize| -> &[f64] {
-        let ix: [usize; 4] = std::array::from_fn(|d| cells[d].0 + (c >> d & 1));
-        map.node(ix[0], ix[1], ix[2], ix[3])
-    };
+    let corners: Vec<[f64; K]> = (0..16)
+        .map(|c| {
+            let ix: [usize; 4] = std::array::from_fn(|d| cells[d].0 + (c >> d & 1));
+            map.node(ix[0], ix[1], ix[2], ix[3])
+        })
+        .collect();
     let values = (0..K)
         .map(|k| {
             let scale = family(k).map(|j| reference[j].abs()).fold(1e-12, f64::max);
-            let at: Vec<f64> = (0..16).map(|c| corner(c)[k]).collect();
+            let at: Vec<f64> = corners.iter().map(|c| c[k]).collect();
             // Mean |difference| across the cell along each axis.
             let spread = |d: usize| {
                 (0..16)
