@@ -301,9 +301,16 @@ impl Frame {
             ..HubLoads::default()
         }
     }
-    /// cos and sin of N times the blade azimuth from the wind.
+    /// cos and sin of N times the blade azimuth from the wind: the blade's
+    /// azimuth turned back by the wind's direction, raised to the N-th
+    /// power as a unit complex number (no angle, so no arctangent).
     fn nrev(&self, blades: usize, azimuth: f64) -> (f64, f64) {
-        let (sn, cn) = (blades as f64 * (azimuth - self.w.s.atan2(self.w.c))).sin_cos();
+        let (sp, cp) = azimuth.sin_cos();
+        let (c, s) = (cp * self.w.c + sp * self.w.s, sp * self.w.c - cp * self.w.s);
+        let (mut cn, mut sn) = (1.0, 0.0);
+        for _ in 0..blades {
+            (cn, sn) = (cn * c - sn * s, cn * s + sn * c);
+        }
         (cn, sn)
     }
 }
@@ -494,6 +501,27 @@ mod tests {
             assert_eq!(only(d), [0.0; 4]);
         }
         assert!(only(&all.unaccelerated).iter().all(|v| *v != 0.0));
+    }
+
+    #[test]
+    fn nrev_phase_is_n_times_the_azimuth_from_the_wind() {
+        for (k, beta) in [0.0f64, 0.7, -2.5, 3.1].into_iter().enumerate() {
+            let q = HubQuery {
+                hub_air_velocity: Vec3::new(150.0 * beta.cos(), 150.0 * beta.sin(), -3.0),
+                ..HubQuery::default()
+            };
+            let f = Frame {
+                w: WindFrame::of(&q, 650.0),
+                cells: [(0, 0.0); 4],
+            };
+            let psi = 0.3 + k as f64;
+            let (c, s) = f.nrev(4, psi);
+            let (s0, c0) = (4.0 * (psi - beta)).sin_cos();
+            assert!(
+                (c - c0).abs() < 1e-14 && (s - s0).abs() < 1e-14,
+                "{beta}: {c} {s} vs {c0} {s0}"
+            );
+        }
     }
 
     #[test]
