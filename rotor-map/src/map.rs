@@ -49,8 +49,11 @@ pub struct Header {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorMap {
     pub header: Header,
-    /// Node after node, each node's values in [`MEMORY_ORDER`].
-    pub(crate) table: Vec<f64>,
+    /// Node after node, each node's values in [`MEMORY_ORDER`], as f32:
+    /// half the bytes a lookup reads, and a relative rounding of 6·10⁻⁸,
+    /// a thousandth of how closely the build's periodic solutions agree
+    /// with a 300-revolution march. Lookups sum them in f64.
+    pub(crate) table: Vec<f32>,
     /// Where it was read from, for messages.
     pub(crate) source: Option<String>,
 }
@@ -70,7 +73,7 @@ impl RotorMap {
             .flat_map(|node| {
                 MEMORY_ORDER
                     .iter()
-                    .map(|&i| node.get(i).copied().unwrap_or(f64::NAN))
+                    .map(|&i| node.get(i).copied().unwrap_or(f64::NAN) as f32)
             })
             .collect();
         RotorMap {
@@ -84,19 +87,19 @@ impl RotorMap {
     pub fn tabulated(&self) -> impl Iterator<Item = f64> + '_ {
         self.table
             .chunks(K)
-            .flat_map(|node| MEMORY_PLACE.iter().map(|&m| node[m]))
+            .flat_map(|node| MEMORY_PLACE.iter().map(|&m| f64::from(node[m])))
     }
 
     /// The K values of node (i, j, k, l), in file order.
     pub fn node(&self, i: usize, j: usize, k: usize, l: usize) -> [f64; K] {
         let n = self.header.axes.index(i, j, k, l);
         let node = &self.table[n * K..(n + 1) * K];
-        std::array::from_fn(|i| node[MEMORY_PLACE[i]])
+        std::array::from_fn(|i| f64::from(node[MEMORY_PLACE[i]]))
     }
 
     /// Size of the table in memory (bytes).
     pub fn data_bytes(&self) -> usize {
-        self.table.len() * std::mem::size_of::<f64>()
+        self.table.len() * std::mem::size_of::<f32>()
     }
 
     /// All K values at a point of the four axes, multilinear. (A
@@ -226,7 +229,7 @@ impl WindFrame {
 /// enough to keep the adder busy (a corner at a time would load and store
 /// `out` sixteen times, one value at a time wait on each addition).
 #[inline(always)]
-fn weighted_sum(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
+fn weighted_sum(table: &[f32], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
     // The corners that count (a cell's face has weight 0 on the far side).
     let mut live = [(0usize, 0.0f64); 16];
     let mut m = 0;
@@ -247,7 +250,7 @@ fn weighted_sum(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &
 /// returns where they end.
 #[inline(always)]
 fn blocks<const B: usize>(
-    table: &[f64],
+    table: &[f32],
     live: &[(usize, f64)],
     out: &mut [f64],
     mut i: usize,
@@ -258,7 +261,7 @@ fn blocks<const B: usize>(
         for &(s, w) in live {
             let v = &table[s + i..s + i + B];
             for k in 0..B {
-                acc[k] = w.mul_add(v[k], acc[k]);
+                acc[k] = w.mul_add(f64::from(v[k]), acc[k]);
             }
         }
         out[i..i + B].copy_from_slice(&acc);
@@ -271,7 +274,7 @@ fn blocks<const B: usize>(
 /// instruction).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn weighted_sum_avx2(table: &[f64], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
+fn weighted_sum_avx2(table: &[f32], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
     weighted_sum(table, starts, weights, out)
 }
 
@@ -463,7 +466,8 @@ mod tests {
                 -0.3 + 0.6 * u(3.3),
             ];
             let v = m.interpolate(x);
-            assert!((v[0] - f(x)).abs() < 1e-12, "{x:?}: {} vs {}", v[0], f(x));
+            // Exact but for the nodes' rounding to f32 (|f| < 3 here).
+            assert!((v[0] - f(x)).abs() < 1e-6, "{x:?}: {} vs {}", v[0], f(x));
         }
     }
 
@@ -528,7 +532,8 @@ mod tests {
     fn the_file_order_survives_the_memory_order() {
         let m = synthetic_by_value(|x, i| i as f64 + x[0]);
         let node = m.node(1, 2, 3, 4);
-        assert!((0..K).all(|i| node[i] == i as f64 + m.header.axes.mu[1]));
+        let expected = |i: usize| f64::from((i as f64 + m.header.axes.mu[1]) as f32);
+        assert!((0..K).all(|i| node[i] == expected(i)));
         let again = RotorMap::new(m.header.clone(), m.tabulated().collect());
         assert_eq!(again, m);
     }
