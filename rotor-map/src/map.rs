@@ -223,11 +223,11 @@ impl WindFrame {
 /// corners in order, each term a fused multiply-add (one rounding, the
 /// same in hardware and in software), so the result does not depend on how
 /// many values are summed at once or on the CPU: the AVX2 build gives
-/// bit-identical answers. The values
-/// go in blocks whose partial sums stay in registers while the corners
-/// stream past; a block of 32 is eight independent chains of additions,
-/// enough to keep the adder busy (a corner at a time would load and store
-/// `out` sixteen times, one value at a time wait on each addition).
+/// bit-identical answers. The values go in blocks whose partial sums stay
+/// in registers while the corners stream past; a block of 32 is eight
+/// independent chains of additions, enough to keep the adder busy (a
+/// corner at a time would load and store `out` sixteen times, one value at
+/// a time wait on each addition).
 #[inline(always)]
 fn weighted_sum(table: &[f32], starts: &[usize; 16], weights: &[f64; 16], out: &mut [f64]) {
     // The corners that count (a cell's face has weight 0 on the far side).
