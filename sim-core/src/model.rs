@@ -185,14 +185,13 @@ impl Model {
             return Ok(());
         }
         let dt = self.params.dt();
-        let mut next = *self.state();
-        let derivative = if self.params.rotor_model.is_blade_element() {
-            next = rk4(&self.params, &self.state, u, self.mode, dt);
-            None
+        let (mut next, derivative) = if self.params.rotor_model.is_blade_element() {
+            (rk4(&self.params, &self.state, u, self.mode, dt), None)
         } else {
             let f = evaluate(&self.params, &self.state, u, self.mode, None);
+            let mut next = self.state;
             adams_bashforth_into(&mut next, &f, &self.history, dt);
-            Some(f)
+            (next, Some(f))
         };
         normalise(&mut next);
         next.time = (self.frame + 1) as f64 * dt;
