@@ -496,7 +496,7 @@ pub fn build(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RotorMap, MapError> {
     let rig = Rig::new(p)?;
-    let (line, flap) = trim_line(p, resolution);
+    let (line, flap) = trim_line(p, resolution, threads);
     let axes = Axes::sheared(p, resolution, &line);
     let total = resolution.nodes();
     let per_slice = total / resolution.mu;
@@ -572,19 +572,27 @@ pub fn build(
     Ok(RotorMap::new(header, data))
 }
 
+/// Changes of the body's normal velocity (ft/s, positive loading the disc)
+/// at which the blade-element rotor's flap dynamics are identified about
+/// each level trim, besides the trim itself. The lateral step and pedal
+/// doublet at 115 kt reach +12 and +21 ft/s off the trim; the flap damping
+/// halves by +10.
+pub const FLAP_LOADINGS_FT_S: [f64; 8] = [-8.0, -4.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0];
+
 /// The vehicle's level-flight trim line on the map's coordinates (μ, μz,
 /// θ0, B1s_w), from the blade-element trims at the airspeeds of the μ
 /// nodes, each continued from the last; it ends at the first speed that
 /// does not trim. The grid is sheared along it ([`Axes::sheared`]). With
 /// it, the blade-element rotor's flap dynamics about each of those trims
-/// (a trim whose linearisation fails is left out of them).
-pub fn trim_line(p: &Params, r: &Resolution) -> (Vec<[f64; 4]>, FlapDynamics) {
+/// and at [`FLAP_LOADINGS_FT_S`] off them, on `threads` threads (a trim
+/// whose linearisation fails is left out of them).
+pub fn trim_line(p: &Params, r: &Resolution, threads: usize) -> (Vec<[f64; 4]>, FlapDynamics) {
     use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, KT_TO_FPS};
     let tip = p.rotor.nominal_speed * p.rotor.radius;
     let opts = TrimOptions::default();
     let mut prev = None;
     let mut line: Vec<[f64; 4]> = Vec::new();
-    let mut flap = FlapDynamics::default();
+    let mut trims = Vec::new();
     for mu in Axes::for_vehicle(p, r).mu {
         let cond = TrimCondition::level(mu * tip / KT_TO_FPS, p.initial.altitude);
         let Ok(t) = trim(p, &cond, prev.as_ref(), &opts) else {
@@ -598,13 +606,29 @@ pub fn trim_line(p: &Params, r: &Resolution) -> (Vec<[f64; 4]>, FlapDynamics) {
         let x = WindFrame::of(&q, tip).x;
         if line.last().is_none_or(|l| x[0] > l[0]) {
             line.push(x);
-            if let Ok(f) = FlapPoint::identify(p, &t, x[0]) {
-                flap.points.push(f);
-            }
+            trims.push(t.clone());
         }
         prev = Some(t);
     }
-    (line, flap)
+    let next = AtomicUsize::new(0);
+    let columns: Mutex<Vec<Vec<FlapPoint>>> = Mutex::new(vec![Vec::new(); trims.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(t) = trims.get(i) else {
+                    return;
+                };
+                if let (Ok(c), Ok(mut all)) =
+                    (FlapPoint::column(p, t, &FLAP_LOADINGS_FT_S), columns.lock())
+                {
+                    all[i] = c;
+                }
+            });
+        }
+    });
+    let points = columns.into_inner().unwrap_or_default().concat();
+    (line, FlapDynamics { points })
 }
 
 /// The K values a node at map coordinates `x` (μ, μz, θ0, B1s_w) would

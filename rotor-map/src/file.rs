@@ -28,7 +28,8 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// 2: in-plane hub-acceleration sensitivities and the trim-line shear.
 /// 3: every value from a periodic solution shot over a blade passage.
 /// 4: the blade-element rotor's flap dynamics along the level trims.
-pub const FORMAT_VERSION: u32 = 4;
+/// 5: and at loadings off each trim (a grid in μ and μz).
+pub const FORMAT_VERSION: u32 = 5;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {

@@ -43,8 +43,8 @@ pub const FIRST_ACCELERATION: usize = 4;
 pub const K: usize = SENS + SENSITIVITIES.len() * NQ;
 
 /// Whether value `i` (file order) serves only the outputs: the
-/// aerodynamic thrust and torque, the shaft torque and the coning, and
-/// their sensitivities. The equations of motion never read them, so a step
+/// aerodynamic thrust and torque and the shaft torque, and their
+/// sensitivities (the coning is the flapping's settled value). The equations of motion never read them, so a step
 /// that computes no outputs leaves them out of its lookup.
 pub const fn output_only(i: usize) -> bool {
     let q = if i < NQ {
@@ -54,11 +54,11 @@ pub const fn output_only(i: usize) -> bool {
     } else {
         (i - SENS) % NQ
     };
-    matches!(q, 6..=9)
+    matches!(q, 6..=8)
 }
 
 /// Values the equations of motion read (the rest are [`output_only`]).
-pub const N_DYNAMIC: usize = K - 4 * (1 + SENSITIVITIES.len());
+pub const N_DYNAMIC: usize = K - 3 * (1 + SENSITIVITIES.len());
 
 /// Where the map keeps each value in memory: the `N_DYNAMIC` values the
 /// equations of motion read first, then the output-only ones, each group
@@ -114,21 +114,18 @@ mod tests {
     }
 
     #[test]
-    fn output_only_values_are_the_thrust_torques_and_coning() {
+    fn output_only_values_are_the_thrust_and_torques() {
         let names = names();
         let cold: Vec<&str> = (0..K)
             .filter(|&i| output_only(i))
             .map(|i| names[i].as_str())
             .collect();
         assert_eq!(cold.len(), K - N_DYNAMIC);
-        assert!(cold.iter().all(|n| [
-            "thrust_lb",
-            "aero_torque_ftlb",
-            "shaft_torque_ftlb",
-            "tpp_a0_rad"
-        ]
-        .iter()
-        .any(|q| n.starts_with(q) || n.starts_with(&format!("d_{q}_")))));
+        assert!(cold
+            .iter()
+            .all(|n| ["thrust_lb", "aero_torque_ftlb", "shaft_torque_ftlb",]
+                .iter()
+                .any(|q| n.starts_with(q) || n.starts_with(&format!("d_{q}_")))));
         for i in 0..K {
             assert_eq!(MEMORY_ORDER[MEMORY_PLACE[i]], i);
             assert_eq!(MEMORY_PLACE[i] < N_DYNAMIC, !output_only(i));

@@ -492,17 +492,16 @@ mod tests {
                 l.moment,
                 l.force_nrev,
                 l.moment_nrev,
-                l.tpp[1],
-                l.tpp[2],
+                l.tpp,
                 l.induced_inflow,
             )
         };
-        let only = |l: &HubLoads| [l.thrust, l.aero_torque, l.shaft_torque, l.tpp[0]];
+        let only = |l: &HubLoads| [l.thrust, l.aero_torque, l.shaft_torque];
         for (a, d) in std::iter::once((&all.unaccelerated, &dynamics.unaccelerated))
             .chain(all.per_acceleration.iter().zip(&dynamics.per_acceleration))
         {
             assert_eq!(read(a), read(d));
-            assert_eq!(only(d), [0.0; 4]);
+            assert_eq!(only(d), [0.0; 3]);
         }
         assert!(only(&all.unaccelerated).iter().all(|v| *v != 0.0));
     }

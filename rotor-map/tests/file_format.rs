@@ -126,15 +126,19 @@ fn issue6_a_map_from_another_config_is_refused() {
 #[test]
 fn issue6_a_damaged_flap_table_is_refused() {
     let (map, _) = tiny();
-    // The 2-node map trims only at its hover node: one point.
-    assert_eq!(map.header.flap.points.len(), 1);
+    // The 2-node map trims only at its hover node: one column, the trim
+    // and its loadings.
+    let points = &map.header.flap.points;
+    let n = points.len();
+    assert!(n > 1 && points.iter().all(|p| p.mu == points[0].mu), "{n}");
+    assert_eq!(points.iter().filter(|p| p.loading == 0.0).count(), 1);
     let mut twice = map.clone();
-    let p = twice.header.flap.points[0].clone();
+    let p = twice.header.flap.points[n - 1].clone();
     twice.header.flap.points.push(p);
     match decode(&file::encode(&twice)) {
         Err(MapError::Corrupt { why, .. }) => {
             assert!(
-                why.contains("flap dynamics") && why.contains("point 1"),
+                why.contains("flap dynamics") && why.contains(&format!("point {n}")),
                 "{why}"
             )
         }

@@ -1,59 +1,74 @@
 //! The blades' flapping in a manoeuvre, for a surrogate rotor: the
 //! blade-element rotor's own linear flap dynamics, identified at level
-//! trims along the advance ratio (derivation in docs/ROTOR_MAP.md, "Flap
-//! dynamics").
+//! trims along the advance ratio and, at each, with the rotor loaded and
+//! unloaded by a change of the air's normal velocity (derivation in
+//! docs/ROTOR_MAP.md, "Flap dynamics").
 //!
 //! A surrogate answers with the quasi-static hub loads: the blades' flapping
 //! settled for the body's present motion. In a manoeuvre the flapping lags
 //! behind, and in forward flight coning, longitudinal and lateral flapping
 //! answer together (the μ terms of the flap equations), which no one-load
-//! filter has. So the surrogate carries the multiblade flap coordinates
-//! x_f = (β0, β1c, β1s and their rates) of the blade-element rotor's linear
-//! model about the trim at the present μ, with lag, differential flap and
-//! inflow quasi-static (the thesis's 10-DOF model less β_d):
+//! filter has. So the surrogate carries the flapping as state: the
+//! tip-path plane x_f = (a0, a1s, b1s and their rates), with the dynamics
+//! of the blade-element rotor's linear model about a point near the present
+//! state (lag, differential flap and inflow quasi-static: the thesis's
+//! 10-DOF model less β_d),
 //!
 //!   ẋ_b = A_bb x_b + A_bf x_f + B_b u,   ẋ_f = A_fb x_b + A_ff x_f + B_f u.
 //!
-//! Its flapping settles at x_f* = K_b x_b + K_u u (K = −A_ff⁻¹ A_f·), where
-//! the body's accelerations are those of the quasi-static (6-DOF) model,
-//! which is what the surrogate's loads give. The surrogate therefore adds
-//! A_bf (x_f − x_f*) to the body's accelerations and steps
-//! ẋ_f = A_ff (x_f − x_f*): linearised, that is the 10-DOF model exactly,
+//! The flapping settles at x_f* = −A_ff⁻¹ (A_fb x_b + B_f u), and the
+//! surrogate's own quasi-static tip-path plane is that settled flapping,
+//! nonlinear and from the same periodic solutions as its loads. So the
+//! surrogate steps ẋ_f = A_ff (x_f − x_f*) and adds A_bf (x_f − x_f*) to the
+//! body's accelerations: linearised about a trim that is the 10-DOF model,
 //! and in any steady state the correction is zero (trims are untouched).
+//!
+//! The flap damping falls steeply as the retreating blade nears stall (at
+//! 115 kt the slowest flap mode goes from −7.6 to −3.6 /s with 12 ft/s
+//! more air up through the disc), so the points are a grid: a column of
+//! loadings (μz off the trim's) at each trim's advance ratio, blended
+//! bilinearly.
 
-use crate::linear::{linearize, qs_reduce, to_linear, LinearError, BODY8};
+use crate::dynamics::{evaluate, Outputs};
+use crate::linear::{linearize, qs_reduce, to_full, to_linear, LinearError};
 use crate::params::Params;
+use crate::state::VEL;
 use crate::trim::{trimmed_model, TrimResult};
-use nalgebra::DMatrix;
+use crate::{BodyMode, Model, Stick};
+use nalgebra::{DMatrix, Matrix3};
 use serde::{Deserialize, Serialize};
 
-/// Flap states carried: β0, β1c, β1s and their rates.
+/// Flap states carried: the tip-path plane a0, a1s, b1s (rad) and their
+/// rates (rad/s).
 pub const N_FLAP: usize = 6;
-/// Body states the flapping answers: u, v, w (ft/s, body axes, relative to
-/// the air), p, q, r (rad/s), φ, θ (rad).
-pub const N_BODY: usize = 8;
-/// Pilot controls, in the linear model's order: lon, lat, ped, col (in).
-pub const N_CONTROLS: usize = 4;
+/// Body states of the linear model: u, v, w (ft/s), p, q, r (rad/s), φ, θ.
+const N_BODY: usize = 8;
 
 /// Linear coordinates kept: the body, then β0, β1c, β1s and their rates.
 const KEEP: [usize; N_BODY + N_FLAP] = [0, 1, 2, 3, 4, 5, 6, 7, 10, 11, 12, 18, 19, 20];
 /// Quasi-static: β_d and its rate, all lag coordinates, the inflow.
 const ELIMINATE: [usize; 11] = [13, 21, 14, 15, 16, 17, 22, 23, 24, 25, 26];
+/// Linear coordinates of the multiblade flapping β0, β1c, β1s.
+const FLAP_ANGLES: [usize; 3] = [10, 11, 12];
+/// Revolutions the held rotor settles for before a loaded point is taken.
+const SETTLE_REVS: usize = 12;
 
-/// The flap dynamics about one level trim.
+/// The flap dynamics about one point: a level trim, or the rotor of that
+/// trim settled with the body held at another normal velocity.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FlapPoint {
-    /// In-plane advance ratio of the hub at the trim.
+    /// In-plane advance ratio of the hub at the column's trim (every point
+    /// of a column has its trim's).
     pub mu: f64,
-    /// The trim's body state (see [`N_BODY`]) and stick (see [`N_CONTROLS`]).
-    pub body: [f64; N_BODY],
-    pub stick: [f64; N_CONTROLS],
-    /// A_ff (1/s, 1/s²).
+    /// The hub's normal velocity ratio (air velocity along the shaft over
+    /// the tip speed) at this point.
+    pub mu_z: f64,
+    /// μz less the column trim's: 0 at the trim.
+    pub loading: f64,
+    /// A_ff (1/s, 1/s²), in tip-path-plane coordinates.
     pub a_ff: [[f64; N_FLAP]; N_FLAP],
-    /// Settled flapping per body state and per control: K_b, K_u.
-    pub k_body: [[f64; N_BODY]; N_FLAP],
-    pub k_stick: [[f64; N_CONTROLS]; N_FLAP],
-    /// Body accelerations u̇, v̇, ẇ (ft/s²), ṗ, q̇, ṙ (rad/s²) per flap state.
+    /// Body accelerations u̇, v̇, ẇ (ft/s²), ṗ, q̇, ṙ (rad/s²), body axes,
+    /// per tip-path-plane state.
     pub a_bf: [[f64; N_FLAP]; 6],
 }
 
@@ -61,44 +76,130 @@ fn block<const R: usize, const C: usize>(m: &DMatrix<f64>, r0: usize, c0: usize)
     std::array::from_fn(|r| std::array::from_fn(|c| m[(r0 + r, c0 + c)]))
 }
 
+/// The hub's (μ, μz) for the model's state, at the nominal tip speed.
+fn advance_ratios(p: &Params, m: &Model) -> (f64, f64) {
+    let q = crate::surrogate::hub_query(p, m.state(), &Stick::default());
+    let tip = p.rotor.nominal_speed * p.rotor.radius;
+    let v = q.hub_air_velocity;
+    ((v.x * v.x + v.y * v.y).sqrt() / tip, v.z / tip)
+}
+
+/// ∂(a0, a1s, b1s)/∂(β0, β1c, β1s): how the tip-path plane (fitted to the
+/// tips, [`crate::dynamics`]) moves with the multiblade flapping, averaged
+/// over one revolution of the held orbit of `t`. About (R − e)/R on the
+/// diagonal, turned by the blades' mean lag (the tips trail the hinges).
+fn tpp_per_flap(p: &Params, t: &TrimResult) -> Result<Matrix3<f64>, LinearError> {
+    let mut orbit = trimmed_model(p, t);
+    orbit.set_body_mode(BodyMode::Held);
+    let spr = p.steps_per_rev;
+    let h = 1e-3;
+    let mut t3 = Matrix3::zeros();
+    let params = orbit.params().clone();
+    for _ in 0..spr {
+        let base = *orbit.state();
+        let tpp = |x: &[f64; 27]| {
+            let mut o = Outputs::default();
+            let s = to_full(&base, x);
+            evaluate(&params, &s, &Stick::default(), BodyMode::Held, Some(&mut o));
+            o.tpp
+        };
+        let x0 = to_linear(&base);
+        for (j, &c) in FLAP_ANGLES.iter().enumerate() {
+            let (mut xp, mut xm) = (x0, x0);
+            xp[c] += h;
+            xm[c] -= h;
+            let (tp, tm) = (tpp(&xp), tpp(&xm));
+            for i in 0..3 {
+                t3[(i, j)] += (tp[i] - tm[i]) / (2.0 * h * spr as f64);
+            }
+        }
+        orbit
+            .step(&Stick::default())
+            .map_err(|_| LinearError::Diverged)?;
+    }
+    Ok(t3)
+}
+
 impl FlapPoint {
     /// Identify the flap dynamics of the blade-element vehicle `p` about
-    /// its trim `t` (24-azimuth linearisation, reduced). `mu` is the trim's
-    /// advance ratio as the surrogate measures it.
-    pub fn identify(p: &Params, t: &TrimResult, mu: f64) -> Result<FlapPoint, LinearError> {
+    /// `t` (a trim, or a held state in its place; 24-azimuth linearisation,
+    /// reduced), in tip-path-plane coordinates, at (μ, μz, loading).
+    fn identify_at(
+        p: &Params,
+        t: &TrimResult,
+        (mu, mu_z, loading): (f64, f64, f64),
+    ) -> Result<FlapPoint, LinearError> {
         let lin = linearize(p, t, 24)?;
-        let (a, b) = qs_reduce(&lin.a, &lin.b, &KEEP, &ELIMINATE)?;
-        let n = N_BODY;
-        let a_ff = a.view((n, n), (N_FLAP, N_FLAP)).into_owned();
-        let inv = a_ff
+        let (a, _) = qs_reduce(&lin.a, &lin.b, &KEEP, &ELIMINATE)?;
+        // x_tpp = T x_β (angles and rates alike): A_ff T⁻¹ on both sides.
+        let t3 = tpp_per_flap(p, t)?;
+        let mut t6 = DMatrix::zeros(N_FLAP, N_FLAP);
+        t6.view_mut((0, 0), (3, 3)).copy_from(&t3);
+        t6.view_mut((3, 3), (3, 3)).copy_from(&t3);
+        let t_inv = t6
             .clone()
             .try_inverse()
             .ok_or(LinearError::SingularEliminated)?;
-        let k_b = -&inv * a.view((n, 0), (N_FLAP, N_BODY));
-        let k_u = -&inv * b.view((n, 0), (N_FLAP, N_CONTROLS));
-        let x0 = to_linear(trimmed_model(p, t).state());
-        let s = t.stick;
+        let n = N_BODY;
+        let a_ff = &t6 * a.view((n, n), (N_FLAP, N_FLAP)) * &t_inv;
+        let a_bf = a.view((0, n), (6, N_FLAP)) * &t_inv;
         Ok(FlapPoint {
             mu,
-            body: std::array::from_fn(|i| x0[BODY8[i]]),
-            stick: [s.lon, s.lat, s.ped, s.col],
+            mu_z,
+            loading,
             a_ff: block(&a_ff, 0, 0),
-            k_body: block(&k_b, 0, 0),
-            k_stick: block(&k_u, 0, 0),
-            a_bf: block(&a, 0, n),
+            a_bf: block(&a_bf, 0, 0),
         })
+    }
+
+    /// The column of points at the trim `t` of the blade-element vehicle
+    /// `p`: the trim itself, and its rotor settled (body held) with the
+    /// body's normal velocity w changed by each of `offsets` (ft/s;
+    /// positive sends more air up through the disc and loads it). A loaded
+    /// point whose rotor does not settle or whose identification fails is
+    /// left out; the trim's failure is the column's. Ordered by loading.
+    pub fn column(
+        p: &Params,
+        t: &TrimResult,
+        offsets: &[f64],
+    ) -> Result<Vec<FlapPoint>, LinearError> {
+        let (mu, mu_z0) = advance_ratios(p, &trimmed_model(p, t));
+        let mut points = vec![Self::identify_at(p, t, (mu, mu_z0, 0.0))?];
+        for &dw in offsets.iter().filter(|&&dw| dw != 0.0) {
+            let mut m = trimmed_model(p, t);
+            let mut s = *m.state();
+            s.x[VEL + 2] += dw;
+            m.set_state(s);
+            m.set_body_mode(BodyMode::Held);
+            let settled =
+                (0..SETTLE_REVS * p.steps_per_rev).all(|_| m.step(&Stick::default()).is_ok());
+            if !settled {
+                continue;
+            }
+            let (_, mu_z) = advance_ratios(p, &m);
+            let mut held = t.clone();
+            held.state = *m.state();
+            if let Ok(pt) = Self::identify_at(p, &held, (mu, mu_z, mu_z - mu_z0)) {
+                points.push(pt);
+            }
+        }
+        points.sort_by(|a, b| a.loading.total_cmp(&b.loading));
+        Ok(points)
     }
 
     /// Every number it holds.
     fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        std::iter::once(self.mu)
-            .chain(self.body)
-            .chain(self.stick)
+        [self.mu, self.mu_z, self.loading]
+            .into_iter()
             .chain(self.a_ff.iter().flatten().copied())
-            .chain(self.k_body.iter().flatten().copied())
-            .chain(self.k_stick.iter().flatten().copied())
             .chain(self.a_bf.iter().flatten().copied())
     }
+}
+
+/// The settled flapping x_f* for a quasi-static tip-path plane (a0, a1s,
+/// b1s): the plane itself, at rest.
+pub fn settled(tpp: [f64; 3]) -> [f64; N_FLAP] {
+    [tpp[0], tpp[1], tpp[2], 0.0, 0.0, 0.0]
 }
 
 /// Why a flap-dynamics table is refused.
@@ -106,11 +207,16 @@ impl FlapPoint {
 pub enum FlapTableError {
     #[error("point {0} holds a non-finite value")]
     NonFinite(usize),
-    #[error("point {0} is not at a larger advance ratio than the one before")]
+    #[error("point {0} is at a smaller advance ratio than the one before")]
     NotAscending(usize),
+    #[error("point {0} is not at a larger loading than the one before it in its column")]
+    LoadingNotAscending(usize),
+    #[error("point {0} does not share its column's trim (μz less loading differs)")]
+    ColumnTrim(usize),
 }
 
-/// The flap dynamics along the level-flight trims, by advance ratio.
+/// The flap dynamics on a grid: columns of loadings at the trims' advance
+/// ratios, ordered by μ, then by loading.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct FlapDynamics {
     pub points: Vec<FlapPoint>,
@@ -125,160 +231,212 @@ pub struct FlapAnswer {
     pub acceleration: [f64; 6],
 }
 
+/// Up to four points and their weights (summing to 1).
+type Blend<'a> = [(&'a FlapPoint, f64); 4];
+
 impl FlapDynamics {
-    /// Check a table read from outside: finite values, ascending μ.
+    /// Check a table read from outside: finite values, ascending μ, and
+    /// within a column ascending loading about one trim.
     pub fn validate(&self) -> Result<(), FlapTableError> {
         for (i, p) in self.points.iter().enumerate() {
             if !p.values().all(f64::is_finite) {
                 return Err(FlapTableError::NonFinite(i));
             }
-            if i > 0 && p.mu <= self.points[i - 1].mu {
+            let Some(prev) = i.checked_sub(1).map(|k| &self.points[k]) else {
+                continue;
+            };
+            if p.mu < prev.mu {
                 return Err(FlapTableError::NotAscending(i));
+            }
+            if p.mu == prev.mu {
+                if p.loading <= prev.loading {
+                    return Err(FlapTableError::LoadingNotAscending(i));
+                }
+                let trim = |q: &FlapPoint| q.mu_z - q.loading;
+                if (trim(p) - trim(prev)).abs() > 1e-9 {
+                    return Err(FlapTableError::ColumnTrim(i));
+                }
             }
         }
         Ok(())
     }
 
-    /// The two points about `mu` and the weight of the second (held at the
-    /// ends); `None` for an empty table.
-    fn bracket(&self, mu: f64) -> Option<(&FlapPoint, &FlapPoint, f64)> {
+    /// The column holding point `i`.
+    fn column_of(&self, i: usize) -> &[FlapPoint] {
+        let mu = self.points[i].mu;
+        let lo = self.points.partition_point(|p| p.mu < mu);
+        let hi = self.points.partition_point(|p| p.mu <= mu);
+        &self.points[lo..hi]
+    }
+
+    /// The points about (`mu`, `mu_z`) and their weights: linear in μ
+    /// between the two columns about it, and in each column linear in the
+    /// loading μz − μz_trim(μ), with μz_trim interpolated between the
+    /// columns' trims. Held beyond every end; `None` for an empty table.
+    fn blend(&self, mu: f64, mu_z: f64) -> Option<Blend<'_>> {
         let pts = &self.points;
-        let first = pts.first()?;
-        let last = pts.last()?;
-        if mu <= first.mu || pts.len() == 1 {
-            return Some((first, first, 0.0));
-        }
-        if mu >= last.mu {
-            return Some((last, last, 0.0));
-        }
-        let k = pts.partition_point(|p| p.mu <= mu).clamp(1, pts.len() - 1);
-        let (a, b) = (&pts[k - 1], &pts[k]);
-        Some((a, b, (mu - a.mu) / (b.mu - a.mu)))
+        let k = pts.partition_point(|p| p.mu <= mu);
+        let (lo, hi, w) = if k == 0 {
+            (self.column_of(0), self.column_of(0), 0.0)
+        } else if k == pts.len() {
+            let last = self.column_of(k - 1);
+            (last, last, 0.0)
+        } else {
+            let (a, b) = (self.column_of(k - 1), self.column_of(k));
+            (a, b, (mu - a[0].mu) / (b[0].mu - a[0].mu))
+        };
+        let trim = |c: &[FlapPoint]| c[0].mu_z - c[0].loading;
+        let loading = mu_z - (trim(lo) + (trim(hi) - trim(lo)) * w);
+        let (a0, a1, wa) = along(lo, loading)?;
+        let (b0, b1, wb) = along(hi, loading)?;
+        Some([
+            (a0, (1.0 - w) * (1.0 - wa)),
+            (a1, (1.0 - w) * wa),
+            (b0, w * (1.0 - wb)),
+            (b1, w * wb),
+        ])
     }
 
-    /// Settled flapping x_f* for body state `body` and stick `stick` at
-    /// advance ratio `mu` (zeros for an empty table).
-    pub fn settled(
-        &self,
-        mu: f64,
-        body: &[f64; N_BODY],
-        stick: &[f64; N_CONTROLS],
-    ) -> [f64; N_FLAP] {
-        match self.bracket(mu) {
-            Some(at) => settled_between(at, body, stick),
-            None => [0.0; N_FLAP],
-        }
-    }
-
-    /// The flapping `x_f` away from its settled value: how it moves and
-    /// what it adds to the body's accelerations.
+    /// The flapping `x_f` away from its settled value `settled` at
+    /// (`mu`, `mu_z`): how it moves and what it adds to the body's
+    /// accelerations (nothing for an empty table).
     pub fn answer(
         &self,
-        mu: f64,
-        body: &[f64; N_BODY],
-        stick: &[f64; N_CONTROLS],
+        (mu, mu_z): (f64, f64),
+        settled: &[f64; N_FLAP],
         x_f: &[f64],
     ) -> FlapAnswer {
-        let Some(at) = self.bracket(mu) else {
-            return FlapAnswer {
-                rate: [0.0; N_FLAP],
-                acceleration: [0.0; 6],
-            };
+        let mut out = FlapAnswer {
+            rate: [0.0; N_FLAP],
+            acceleration: [0.0; 6],
         };
-        let settled = settled_between(at, body, stick);
+        let Some(blend) = self.blend(mu, mu_z) else {
+            return out;
+        };
         let e: [f64; N_FLAP] = std::array::from_fn(|i| x_f[i] - settled[i]);
-        let (a, b, w) = at;
-        let row = |m: &[f64; N_FLAP], n: &[f64; N_FLAP]| -> f64 {
-            (0..N_FLAP).map(|j| (m[j] + (n[j] - m[j]) * w) * e[j]).sum()
-        };
-        FlapAnswer {
-            rate: std::array::from_fn(|i| row(&a.a_ff[i], &b.a_ff[i])),
-            acceleration: std::array::from_fn(|i| row(&a.a_bf[i], &b.a_bf[i])),
+        for (p, w) in blend.iter().filter(|(_, w)| *w != 0.0) {
+            for (r, row) in out.rate.iter_mut().zip(&p.a_ff) {
+                *r += w * dot(row, &e);
+            }
+            for (a, row) in out.acceleration.iter_mut().zip(&p.a_bf) {
+                *a += w * dot(row, &e);
+            }
         }
+        out
     }
 }
 
-/// x_f* between the points `a` and `b`, `w` of the way to `b`: the
-/// matrices and the trim reference interpolated linearly.
-fn settled_between(
-    (a, b, w): (&FlapPoint, &FlapPoint, f64),
-    body: &[f64; N_BODY],
-    stick: &[f64; N_CONTROLS],
-) -> [f64; N_FLAP] {
-    let lerp = |x: f64, y: f64| x + (y - x) * w;
-    let db: [f64; N_BODY] = std::array::from_fn(|j| body[j] - lerp(a.body[j], b.body[j]));
-    let du: [f64; N_CONTROLS] = std::array::from_fn(|j| stick[j] - lerp(a.stick[j], b.stick[j]));
-    std::array::from_fn(|i| {
-        let mut s = 0.0;
-        for j in 0..N_BODY {
-            s += lerp(a.k_body[i][j], b.k_body[i][j]) * db[j];
-        }
-        for j in 0..N_CONTROLS {
-            s += lerp(a.k_stick[i][j], b.k_stick[i][j]) * du[j];
-        }
-        s
-    })
+fn dot(a: &[f64; N_FLAP], b: &[f64; N_FLAP]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The two points of `column` about `loading` and the weight of the second
+/// (held at the ends).
+fn along(column: &[FlapPoint], loading: f64) -> Option<(&FlapPoint, &FlapPoint, f64)> {
+    let first = column.first()?;
+    let last = column.last()?;
+    if loading <= first.loading || column.len() == 1 {
+        return Some((first, first, 0.0));
+    }
+    if loading >= last.loading {
+        return Some((last, last, 0.0));
+    }
+    let k = column
+        .partition_point(|p| p.loading <= loading)
+        .clamp(1, column.len() - 1);
+    let (a, b) = (&column[k - 1], &column[k]);
+    Some((a, b, (loading - a.loading) / (b.loading - a.loading)))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn point(mu: f64, gain: f64) -> FlapPoint {
+    /// A point whose flapping decays at `decay` in every state and adds 3
+    /// ft/s² of ẇ per unit of coning away from its settled value.
+    fn point(mu: f64, loading: f64, decay: f64) -> FlapPoint {
         let mut a_ff = [[0.0; N_FLAP]; N_FLAP];
         for (i, row) in a_ff.iter_mut().enumerate() {
-            row[i] = -10.0;
+            row[i] = -decay;
         }
-        let mut k_body = [[0.0; N_BODY]; N_FLAP];
-        k_body[0][2] = gain;
         let mut a_bf = [[0.0; N_FLAP]; 6];
         a_bf[2][0] = 3.0;
         FlapPoint {
             mu,
-            body: [mu * 100.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            stick: [0.0; N_CONTROLS],
+            mu_z: -0.05 + loading,
+            loading,
             a_ff,
-            k_body,
-            k_stick: [[0.0; N_CONTROLS]; N_FLAP],
             a_bf,
         }
+    }
+
+    fn grid() -> FlapDynamics {
+        FlapDynamics {
+            points: vec![
+                point(0.0, 0.0, 10.0),
+                point(0.0, 0.02, 4.0),
+                point(0.2, -0.01, 12.0),
+                point(0.2, 0.0, 8.0),
+                point(0.2, 0.02, 4.0),
+            ],
+        }
+    }
+
+    /// Decay of the coning at (μ, μz), one unit away from its settled value.
+    fn decay(t: &FlapDynamics, mu: f64, mu_z: f64) -> f64 {
+        let x_f = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        -t.answer((mu, mu_z), &[0.0; N_FLAP], &x_f).rate[0]
     }
 
     /// On its settled value the flapping neither moves nor adds anything:
     /// a steady state (a trim) is the quasi-static model's.
     #[test]
     fn settled_flapping_adds_nothing() {
-        let t = FlapDynamics {
-            points: vec![point(0.0, 0.01), point(0.2, 0.03)],
-        };
-        let body = [12.0, 3.0, -4.0, 0.1, 0.0, 0.2, 0.05, -0.1];
-        let stick = [1.0, -2.0, 0.5, 3.0];
-        let x = t.settled(0.07, &body, &stick);
-        let a = t.answer(0.07, &body, &stick, &x);
+        let t = grid();
+        let x = settled([0.05, -0.01, 0.02]);
+        let a = t.answer((0.07, -0.04), &x, &x);
         assert_eq!(a.rate, [0.0; N_FLAP]);
         assert_eq!(a.acceleration, [0.0; 6]);
+        assert_eq!(x[3..], [0.0; 3]);
     }
 
     /// Between two trims the dynamics are interpolated linearly in μ, and
     /// held beyond the ends.
     #[test]
     fn interpolated_between_trims_and_held_beyond() {
-        let t = FlapDynamics {
-            points: vec![point(0.0, 0.01), point(0.2, 0.03)],
-        };
-        let mut body = [0.0; N_BODY];
-        let stick = [0.0; N_CONTROLS];
-        // Halfway: reference u = 10, w = 1, gain 0.02.
-        body[0] = 10.0;
-        body[2] = 2.0;
-        let x = t.settled(0.1, &body, &stick);
-        assert!((x[0] - 0.02).abs() < 1e-15, "{x:?}");
-        body[0] = 20.0;
-        assert!((t.settled(0.5, &body, &stick)[0] - 0.03).abs() < 1e-15);
+        let t = grid();
+        assert!((decay(&t, 0.1, -0.05) - 9.0).abs() < 1e-12);
+        assert!((decay(&t, 0.5, -0.05) - 8.0).abs() < 1e-12);
+        assert!((decay(&t, -0.1, -0.05) - 10.0).abs() < 1e-12);
+        let x_f = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let a = t.answer((0.1, -0.05), &[0.0; N_FLAP], &x_f);
+        assert_eq!(a.acceleration[2], 3.0);
         assert!(t.validate().is_ok());
         let bad = FlapDynamics {
-            points: vec![point(0.2, 0.01), point(0.1, 0.03)],
+            points: vec![point(0.2, 0.0, 10.0), point(0.1, 0.0, 10.0)],
         };
         assert_eq!(bad.validate(), Err(FlapTableError::NotAscending(1)));
+    }
+
+    /// In a column the dynamics follow the loading: a loaded disc's slower
+    /// flapping is blended in by μz off the trim, and held past the
+    /// column's ends.
+    #[test]
+    fn loading_blends_within_the_column() {
+        let t = grid();
+        assert!((decay(&t, 0.2, -0.05) - 8.0).abs() < 1e-12);
+        assert!((decay(&t, 0.2, -0.04) - 6.0).abs() < 1e-12);
+        assert!((decay(&t, 0.2, -0.03) - 4.0).abs() < 1e-12);
+        assert!((decay(&t, 0.2, 0.5) - 4.0).abs() < 1e-12);
+        assert!((decay(&t, 0.2, -0.055) - 10.0).abs() < 1e-12);
+        assert!((decay(&t, 0.2, -0.5) - 12.0).abs() < 1e-12);
+        // Halfway in μ and in loading: (10 + 4)/2 and (8 + 4)/2, averaged.
+        assert!((decay(&t, 0.1, -0.04) - 6.5).abs() < 1e-12);
+        let mut bad = grid();
+        bad.points[4].loading = -0.5;
+        assert_eq!(bad.validate(), Err(FlapTableError::LoadingNotAscending(4)));
+        let mut bad = grid();
+        bad.points[4].mu_z += 0.01;
+        assert_eq!(bad.validate(), Err(FlapTableError::ColumnTrim(4)));
     }
 }

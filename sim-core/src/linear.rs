@@ -62,6 +62,8 @@ pub enum LinearError {
     SingularEliminated,
     #[error("reduced model must be 0 (none), 6, 10, 11 or 15 degrees of freedom, not {0}")]
     Dof(usize),
+    #[error("the rotor, held about the point, diverged before it settled")]
+    Diverged,
     #[error("a surrogate rotor has no blade states: only the 6-DOF (or the full, 0) model exists, not {0}")]
     NoBladeStates(usize),
 }

@@ -107,6 +107,18 @@ impl HubAnswer {
         }
         l
     }
+
+    /// The tip-path plane alone of [`HubAnswer::accelerated`].
+    pub fn tpp_at(&self, hub: Vec3, angular: Vec3) -> [f64; 3] {
+        let a = [hub.x, hub.y, hub.z, angular.x, angular.y, angular.z];
+        let mut t = self.unaccelerated.tpp;
+        for (d, k) in self.per_acceleration.iter().zip(a) {
+            for (v, dv) in t.iter_mut().zip(d.tpp) {
+                *v += k * dv;
+            }
+        }
+        t
+    }
 }
 
 /// A rotor that answers with hub loads instead of blade states.
@@ -117,8 +129,8 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     /// the accelerations left open (the query's are ignored).
     fn answer(&self, q: &HubQuery) -> HubAnswer;
     /// [`RotorSurrogate::answer`] for a step that computes no outputs: the
-    /// quantities only outputs read (the aerodynamic thrust and torque, the
-    /// shaft torque and the coning `tpp[0]`) may be left out. Everything
+    /// quantities only outputs read (the aerodynamic thrust and torque and
+    /// the shaft torque) may be left out. Everything
     /// else must be bit-identical to `answer`.
     fn answer_dynamics(&self, q: &HubQuery) -> HubAnswer {
         self.answer(q)

@@ -17,7 +17,7 @@
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
 use crate::dynamics::{cholesky, put3, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC};
-use crate::flap_dynamics::{N_BODY, N_CONTROLS, N_FLAP};
+use crate::flap_dynamics::{self, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
 use crate::rotor_model::{BladeInertia, HubAnswer, HubLoads, HubQuery, RotorSurrogate};
@@ -160,10 +160,8 @@ pub fn settle(p: &Params, st: &mut StateVector, pilot: &Stick, s: &dyn RotorSurr
         st.x[k] = 0.0;
     }
     st.x[LAGGED..LAGGED + N_LAGGED].copy_from_slice(&targets(&qs, Vec3::ZERO));
-    if let Some(f) = s.flap() {
-        let mu = advance_ratio(q.hub_air_velocity, frame.omega * p.rotor.radius);
-        let (body, stick) = flap_inputs(&frame, st);
-        st.x[FLAP..FLAP + N_FLAP].copy_from_slice(&f.settled(mu, &body, &stick));
+    if s.flap().is_some() {
+        st.x[FLAP..FLAP + N_FLAP].copy_from_slice(&flap_dynamics::settled(qs.tpp));
     }
 }
 
@@ -256,20 +254,6 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
 /// (shaft axes).
 fn advance_ratio(v_air: Vec3, tip_speed: f64) -> f64 {
     (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed
-}
-
-/// What the flapping sees: the body state (air-relative velocity, rates,
-/// attitude) and the stick, as [`crate::flap_dynamics::FlapDynamics`] takes
-/// them.
-fn flap_inputs(frame: &FlightFrame, st: &StateVector) -> ([f64; N_BODY], [f64; N_CONTROLS]) {
-    let v = frame.v_b - frame.wind_b;
-    let w = frame.w_b;
-    let (phi, theta, _) = st.euler();
-    let s = frame.stick;
-    (
-        [v.x, v.y, v.z, w.x, w.y, w.z, phi, theta],
-        [s.lon, s.lat, s.ped, s.col],
-    )
 }
 
 /// Time derivative of the state with a surrogate rotor (see
@@ -392,10 +376,13 @@ pub fn evaluate(
             }
         }
     };
-    // The flapping's departure from its settled value adds to them.
+    // The flapping's departure from its settled value, the tip-path plane
+    // of the quasi-static answer, adds to them.
     let flapping = s.flap().map(|f| {
-        let (body_f, stick_f) = flap_inputs(&frame, st);
-        f.answer(mu, &body_f, &stick_f, &x[FLAP..FLAP + N_FLAP])
+        let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
+        let tpp = answer.tpp_at(qa(0) + qa(3).cross(r_hub), qa(3));
+        let settled = flap_dynamics::settled(tpp);
+        f.answer((mu, mu_z), &settled, &x[FLAP..FLAP + N_FLAP])
     });
     let mut core = quasi_static;
     if let (Some(fa), BodyMode::Free | BodyMode::Held) = (&flapping, mode) {

@@ -121,12 +121,18 @@ pub fn info(a: &InfoArgs) -> Result<String> {
     let h = &map.header;
     let pts = &h.flap.points;
     let flap = match (pts.first(), pts.last()) {
-        (Some(a), Some(b)) => format!(
-            "flap dynamics from {} level trims, μ {:.3} to {:.3} (held beyond)",
-            pts.len(),
-            a.mu,
-            b.mu
-        ),
+        (Some(a), Some(b)) => {
+            let trims = pts.iter().filter(|p| p.loading == 0.0).count();
+            let (lo, hi) = pts.iter().fold((0.0f64, 0.0f64), |(lo, hi), p| {
+                (lo.min(p.loading), hi.max(p.loading))
+            });
+            format!(
+                "flap dynamics at {} points: {trims} level trims, μ {:.3} to {:.3}, each with loadings μz {lo:+.4} to {hi:+.4} off it (held beyond)",
+                pts.len(),
+                a.mu,
+                b.mu
+            )
+        }
         _ => "no flap dynamics: the flapping is quasi-static".to_string(),
     };
     Ok(format!(
