@@ -117,13 +117,14 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     }
     // The 1 in lateral step and the pedal doublet leave the bands once the
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
-    // issue 6; the check must say so, not hide it. With the values shot
-    // periodic and the blade-element flap dynamics the lateral step stays
-    // inside for its first 2.21 s (session 6, flap-carried loads on their
-    // own filters: 2.30 s; marched values 1.8 s; a first-order lag 0.25 s)
-    // and the doublet for 1.44 s (session 6: 0.27 s, in the roll-rate dip
-    // the filters could not make).
-    for (name, inside_s) in [("lat-step", 2.1), ("pedal-doublet", 1.3)] {
+    // issue 6; the check must say so, not hide it. With the flap dynamics
+    // on a grid of loadings, settling at the map's own tip-path plane, the
+    // lateral step stays inside for its first 2.82 s and the doublet for
+    // 1.73 s (session 9; with the flap dynamics of the level trims only,
+    // 2.21 and 1.44 s; session 6, flap-carried loads on their own
+    // filters: 2.30 and 0.27 s; marched values 1.8 s; a first-order lag
+    // 0.25 s).
+    for (name, inside_s) in [("lat-step", 2.7), ("pedal-doublet", 1.6)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

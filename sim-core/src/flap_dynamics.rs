@@ -88,7 +88,7 @@ fn advance_ratios(p: &Params, m: &Model) -> (f64, f64) {
 /// tips, [`crate::dynamics`]) moves with the multiblade flapping, averaged
 /// over one revolution of the held orbit of `t`. About (R − e)/R on the
 /// diagonal, turned by the blades' mean lag (the tips trail the hinges).
-fn tpp_per_flap(p: &Params, t: &TrimResult) -> Result<Matrix3<f64>, LinearError> {
+pub fn tpp_per_flap(p: &Params, t: &TrimResult) -> Result<Matrix3<f64>, LinearError> {
     let mut orbit = trimmed_model(p, t);
     orbit.set_body_mode(BodyMode::Held);
     let spr = p.steps_per_rev;

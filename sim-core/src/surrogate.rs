@@ -327,11 +327,14 @@ pub fn evaluate(
     let mu = advance_ratio(v_air, tip_speed);
     let mu_z = v_air.z / tip_speed;
     let wake_skew = mu.atan2(mu_z + lam_i);
+    // The tip-path plane: the flapping's own where the surrogate carries
+    // it, else the quasi-static tilt lagged.
+    let flap_tpp = s.flap().map(|_| [x[FLAP], x[FLAP + 1], x[FLAP + 2]]);
 
     let af = if p.physics.airframe_aero {
         let wake = RotorWake {
             wake_skew,
-            a1s: felt[TILT],
+            a1s: flap_tpp.map_or(felt[TILT], |t| t[1]),
             induced_velocity: lam_i * tip_speed,
         };
         airframe::loads(
@@ -376,11 +379,13 @@ pub fn evaluate(
             }
         }
     };
+    // The hub's quasi-static acceleration and the body's angular one.
+    let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
+    let (hub_qs, wdot_qs) = (qa(0) + qa(3).cross(r_hub), qa(3));
     // The flapping's departure from its settled value, the tip-path plane
     // of the quasi-static answer, adds to them.
     let flapping = s.flap().map(|f| {
-        let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
-        let tpp = answer.tpp_at(qa(0) + qa(3).cross(r_hub), qa(3));
+        let tpp = answer.tpp_at(hub_qs, wdot_qs);
         let settled = flap_dynamics::settled(tpp);
         f.answer((mu, mu_z), &settled, &x[FLAP..FLAP + N_FLAP])
     });
@@ -433,8 +438,7 @@ pub fn evaluate(
         // What the hub feels: the direct loads at the quasi-static
         // accelerations, the lag-carried ones, and the flapping's
         // transient, M (a − a_qs) (force, and moment about the hub).
-        let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
-        let (fd, md) = direct(&answer, qa(0) + qa(3).cross(r_hub), qa(3), turn);
+        let (fd, md) = direct(&answer, hub_qs, wdot_qs, turn);
         let da: [f64; 6] = std::array::from_fn(|i| core[i] - quasi_static[i]);
         let mf = |r: usize| -> f64 { (0..6).map(|c| body.mass_matrix[r][c] * da[c]).sum() };
         let df = Vec3::new(mf(0), mf(1), mf(2));
@@ -444,7 +448,7 @@ pub fn evaluate(
         // The drive answers what the lag hinges pass: the shaft torque's
         // transient is the yaw moment's, opposite.
         let shaft_torque = qs.shaft_torque - (felt[YAW.0] - target[YAW.0]);
-        let tpp = [qs.tpp[0], felt[TILT], felt[TILT + 1]];
+        let tpp = flap_tpp.unwrap_or([qs.tpp[0], felt[TILT], felt[TILT + 1]]);
         let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
         let (tips, azimuths) = tips_from_tpp(p, x[AZIMUTH], &tpp);
         *o = Outputs {
