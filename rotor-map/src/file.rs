@@ -28,10 +28,9 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// 2: in-plane hub-acceleration sensitivities and the trim-line shear.
 /// 3: every value from a periodic solution shot over a blade passage.
 /// 4: the blade-element rotor's flap dynamics along the level trims.
-/// 5: and at loadings off each trim (a grid in μ and μz).
-/// 6: the flap dynamics in tip-path-plane coordinates, settling at the
-///    map's own tip-path plane (5 held multiblade ones with their gains).
-pub const FORMAT_VERSION: u32 = 6;
+/// 5: and at loadings off each trim (a grid in μ and μz), in
+///    tip-path-plane coordinates, settling at the map's own tip-path plane.
+pub const FORMAT_VERSION: u32 = 5;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
