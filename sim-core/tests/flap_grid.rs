@@ -5,7 +5,20 @@
 mod common;
 use common::*;
 use sim_core::flap_dynamics::{tpp_per_flap, FlapPoint};
-use sim_core::trim::{trim, TrimCondition, TrimOptions};
+use sim_core::trim::{trim, TrimCondition, TrimOptions, TrimResult};
+
+/// PSH and its level trim at 115 kt, 90 ft.
+fn psh_at_115_kt() -> (sim_core::Params, TrimResult) {
+    let p = psh();
+    let t = trim(
+        &p,
+        &TrimCondition::level(115.0, 90.0),
+        None,
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    (p, t)
+}
 
 /// The slowest decay among the flap modes of a point (1/s).
 fn slowest_decay(p: &FlapPoint) -> f64 {
@@ -21,14 +34,7 @@ fn slowest_decay(p: &FlapPoint) -> f64 {
 /// the blades' mean lag (the tips trail the hinges by about it).
 #[test]
 fn issue6_tip_path_plane_moves_with_the_hinge_flapping() {
-    let p = psh();
-    let t = trim(
-        &p,
-        &TrimCondition::level(115.0, 90.0),
-        None,
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let (p, t) = psh_at_115_kt();
     let m = tpp_per_flap(&p, &t).unwrap();
     let k = (p.rotor.radius - p.rotor.hinge_offset) / p.rotor.radius;
     assert!((m[(0, 0)] / k - 1.0).abs() < 0.01, "{m}");
@@ -50,14 +56,7 @@ fn issue6_tip_path_plane_moves_with_the_hinge_flapping() {
 /// about −3.7 /s at w +12 ft/s (docs/ROTOR_MAP.md, "Flap dynamics").
 #[test]
 fn issue6_flap_damping_falls_with_the_loading() {
-    let p = psh();
-    let t = trim(
-        &p,
-        &TrimCondition::level(115.0, 90.0),
-        None,
-        &TrimOptions::default(),
-    )
-    .unwrap();
+    let (p, t) = psh_at_115_kt();
     let col = FlapPoint::column(&p, &t, &[-8.0, 12.0]).unwrap();
     assert_eq!(col.len(), 3);
     let trim_point = col.iter().find(|q| q.loading == 0.0).unwrap();
