@@ -61,7 +61,7 @@ fn main() -> Result<()> {
         Command::RotorMap(rotor_map::RotorMapCommand::Build(a)) => {
             let r = rotor_map::build(&a)?;
             eprintln!(
-                "built {} nodes in {:.1} s on {} threads ({} past the rotor's lag stop, filled from a neighbour): {} ({:.2} MB file, {:.2} MB in memory); load lag {:.4} s (Lock number {:.2})",
+                "built {} nodes in {:.1} s on {} threads ({} past the rotor's lag stop, filled from a neighbour): {} ({:.2} MB file, {:.2} MB in memory); load lag {:.4} s (Lock number {:.2}); flap dynamics at {} points about {} level trims",
                 r.nodes,
                 r.seconds,
                 r.threads,
@@ -70,7 +70,9 @@ fn main() -> Result<()> {
                 r.file_bytes as f64 / 1e6,
                 r.memory_bytes as f64 / 1e6,
                 r.load_lag_s,
-                r.lock_number
+                r.lock_number,
+                r.flap_points,
+                r.flap_trims
             );
         }
         Command::RotorMap(rotor_map::RotorMapCommand::Check(a)) => {

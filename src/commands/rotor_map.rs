@@ -59,6 +59,9 @@ pub struct BuildReport {
     pub load_lag_s: f64,
     pub lock_number: f64,
     pub filled_nodes: usize,
+    /// Flap-dynamics points identified, and at how many level trims.
+    pub flap_points: usize,
+    pub flap_trims: usize,
 }
 
 pub fn build(a: &BuildArgs) -> Result<BuildReport> {
@@ -112,6 +115,14 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
         load_lag_s: map.header.load_lag_s,
         lock_number: map.header.lock_number,
         filled_nodes: map.header.filled_nodes,
+        flap_points: map.header.flap.points.len(),
+        flap_trims: map
+            .header
+            .flap
+            .points
+            .iter()
+            .filter(|p| p.loading == 0.0)
+            .count(),
     })
 }
 
