@@ -44,8 +44,9 @@ pub const K: usize = SENS + SENSITIVITIES.len() * NQ;
 
 /// Whether value `i` (file order) serves only the outputs: the
 /// aerodynamic thrust and torque and the shaft torque, and their
-/// sensitivities (the coning is the flapping's settled value). The equations of motion never read them, so a step
-/// that computes no outputs leaves them out of its lookup.
+/// sensitivities (the coning is the flapping's settled value, so the
+/// equations read it). The equations of motion never read these, so a
+/// step that computes no outputs leaves them out of its lookup.
 pub const fn output_only(i: usize) -> bool {
     let q = if i < NQ {
         i
@@ -123,7 +124,7 @@ mod tests {
         assert_eq!(cold.len(), K - N_DYNAMIC);
         assert!(cold
             .iter()
-            .all(|n| ["thrust_lb", "aero_torque_ftlb", "shaft_torque_ftlb",]
+            .all(|n| ["thrust_lb", "aero_torque_ftlb", "shaft_torque_ftlb"]
                 .iter()
                 .any(|q| n.starts_with(q) || n.starts_with(&format!("d_{q}_")))));
         for i in 0..K {
