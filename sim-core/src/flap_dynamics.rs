@@ -261,6 +261,11 @@ impl FlapDynamics {
         Ok(())
     }
 
+    /// How many level trims the points are about (one a column).
+    pub fn trims(&self) -> usize {
+        self.points.iter().filter(|p| p.loading == 0.0).count()
+    }
+
     /// The column holding point `i`.
     fn column_of(&self, i: usize) -> &[FlapPoint] {
         let mu = self.points[i].mu;

@@ -116,13 +116,7 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
         lock_number: map.header.lock_number,
         filled_nodes: map.header.filled_nodes,
         flap_points: map.header.flap.points.len(),
-        flap_trims: map
-            .header
-            .flap
-            .points
-            .iter()
-            .filter(|p| p.loading == 0.0)
-            .count(),
+        flap_trims: map.header.flap.trims(),
     })
 }
 
@@ -133,7 +127,7 @@ pub fn info(a: &InfoArgs) -> Result<String> {
     let pts = &h.flap.points;
     let flap = match (pts.first(), pts.last()) {
         (Some(a), Some(b)) => {
-            let trims = pts.iter().filter(|p| p.loading == 0.0).count();
+            let trims = h.flap.trims();
             let (lo, hi) = pts.iter().fold((0.0f64, 0.0f64), |(lo, hi), p| {
                 (lo.min(p.loading), hi.max(p.loading))
             });
