@@ -628,7 +628,7 @@ pub fn trim_line(p: &Params, r: &Resolution, threads: usize) -> (Vec<[f64; 4]>, 
         }
     });
     let points = columns.into_inner().unwrap_or_default().concat();
-    (line, FlapDynamics { points })
+    (line, FlapDynamics::new(points))
 }
 
 /// The K values a node at map coordinates `x` (μ, μz, θ0, B1s_w) would

@@ -341,7 +341,7 @@ impl RotorSurrogate for RotorMap {
     }
 
     fn flap(&self) -> Option<&FlapDynamics> {
-        (!self.header.flap.points.is_empty()).then_some(&self.header.flap)
+        (!self.header.flap.points().is_empty()).then_some(&self.header.flap)
     }
 
     fn answer(&self, q: &HubQuery) -> HubAnswer {

@@ -4,6 +4,7 @@
 mod common;
 
 use rotor_map::{file, MapError};
+use sim_core::flap_dynamics::FlapDynamics;
 use std::path::Path;
 
 use common::config;
@@ -128,13 +129,14 @@ fn issue6_a_damaged_flap_table_is_refused() {
     let (map, _) = tiny();
     // The 2-node map trims only at its hover node: one column, the trim
     // and its loadings.
-    let points = &map.header.flap.points;
+    let points = map.header.flap.points();
     let n = points.len();
     assert!(n > 1 && points.iter().all(|p| p.mu == points[0].mu), "{n}");
     assert_eq!(points.iter().filter(|p| p.loading == 0.0).count(), 1);
     let mut twice = map.clone();
-    let p = twice.header.flap.points[n - 1].clone();
-    twice.header.flap.points.push(p);
+    let mut doubled = points.to_vec();
+    doubled.push(points[n - 1].clone());
+    twice.header.flap = FlapDynamics::new(doubled);
     match decode(&file::encode(&twice)) {
         Err(MapError::Corrupt { why, .. }) => {
             assert!(
@@ -145,7 +147,9 @@ fn issue6_a_damaged_flap_table_is_refused() {
         other => panic!("{other:?}"),
     }
     let mut nan = map.clone();
-    nan.header.flap.points[0].a_ff[2][3] = f64::NAN;
+    let mut damaged = points.to_vec();
+    damaged[0].a_ff[2][3] = f64::NAN;
+    nan.header.flap = FlapDynamics::new(damaged);
     assert!(matches!(
         decode(&file::encode(&nan)),
         Err(MapError::Corrupt { .. })

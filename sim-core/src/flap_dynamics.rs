@@ -216,10 +216,20 @@ pub enum FlapTableError {
 }
 
 /// The flap dynamics on a grid: columns of loadings at the trims' advance
-/// ratios, ordered by μ, then by loading.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+/// ratios, ordered by μ, then by loading. The points are fixed once made
+/// (a changed table is a new one), so where each column starts is found
+/// once, on the first lookup, not at every step.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct FlapDynamics {
-    pub points: Vec<FlapPoint>,
+    points: Vec<FlapPoint>,
+    #[serde(skip)]
+    starts: std::sync::OnceLock<Vec<usize>>,
+}
+
+impl PartialEq for FlapDynamics {
+    fn eq(&self, other: &Self) -> bool {
+        self.points == other.points
+    }
 }
 
 /// What the flapping does at one instant: its state's derivative and the
@@ -235,6 +245,17 @@ pub struct FlapAnswer {
 type Blend<'a> = [(&'a FlapPoint, f64); 4];
 
 impl FlapDynamics {
+    pub fn new(points: Vec<FlapPoint>) -> FlapDynamics {
+        FlapDynamics {
+            points,
+            starts: std::sync::OnceLock::new(),
+        }
+    }
+
+    pub fn points(&self) -> &[FlapPoint] {
+        &self.points
+    }
+
     /// Check a table read from outside: finite values, ascending μ, and
     /// within a column ascending loading about one trim.
     pub fn validate(&self) -> Result<(), FlapTableError> {
@@ -266,12 +287,15 @@ impl FlapDynamics {
         self.points.iter().filter(|p| p.loading == 0.0).count()
     }
 
-    /// The column holding point `i`.
-    fn column_of(&self, i: usize) -> &[FlapPoint] {
-        let mu = self.points[i].mu;
-        let lo = self.points.partition_point(|p| p.mu < mu);
-        let hi = self.points.partition_point(|p| p.mu <= mu);
-        &self.points[lo..hi]
+    /// Where each column starts, and the end.
+    fn starts(&self) -> &[usize] {
+        self.starts.get_or_init(|| {
+            let pts = &self.points;
+            (0..pts.len())
+                .filter(|&i| i == 0 || pts[i].mu != pts[i - 1].mu)
+                .chain(std::iter::once(pts.len()))
+                .collect()
+        })
     }
 
     /// The points about (`mu`, `mu_z`) and their weights: linear in μ
@@ -280,14 +304,16 @@ impl FlapDynamics {
     /// columns' trims. Held beyond every end; `None` for an empty table.
     fn blend(&self, mu: f64, mu_z: f64) -> Option<Blend<'_>> {
         let pts = &self.points;
-        let k = pts.partition_point(|p| p.mu <= mu);
+        let starts = self.starts();
+        let n = starts.len().checked_sub(1).filter(|&n| n > 0)?;
+        let column = |c: usize| &pts[starts[c]..starts[c + 1]];
+        let k = starts[..n].partition_point(|&s| pts[s].mu <= mu);
         let (lo, hi, w) = if k == 0 {
-            (self.column_of(0), self.column_of(0), 0.0)
-        } else if k == pts.len() {
-            let last = self.column_of(k - 1);
-            (last, last, 0.0)
+            (column(0), column(0), 0.0)
+        } else if k == n {
+            (column(n - 1), column(n - 1), 0.0)
         } else {
-            let (a, b) = (self.column_of(k - 1), self.column_of(k));
+            let (a, b) = (column(k - 1), column(k));
             (a, b, (mu - a[0].mu) / (b[0].mu - a[0].mu))
         };
         let trim = |c: &[FlapPoint]| c[0].mu_z - c[0].loading;
@@ -375,16 +401,18 @@ mod tests {
         }
     }
 
+    fn points() -> Vec<FlapPoint> {
+        vec![
+            point(0.0, 0.0, 10.0),
+            point(0.0, 0.02, 4.0),
+            point(0.2, -0.01, 12.0),
+            point(0.2, 0.0, 8.0),
+            point(0.2, 0.02, 4.0),
+        ]
+    }
+
     fn grid() -> FlapDynamics {
-        FlapDynamics {
-            points: vec![
-                point(0.0, 0.0, 10.0),
-                point(0.0, 0.02, 4.0),
-                point(0.2, -0.01, 12.0),
-                point(0.2, 0.0, 8.0),
-                point(0.2, 0.02, 4.0),
-            ],
-        }
+        FlapDynamics::new(points())
     }
 
     /// Decay of the coning at (μ, μz), one unit away from its settled value.
@@ -417,9 +445,7 @@ mod tests {
         let a = t.answer((0.1, -0.05), &[0.0; N_FLAP], &x_f);
         assert_eq!(a.acceleration[2], 3.0);
         assert!(t.validate().is_ok());
-        let bad = FlapDynamics {
-            points: vec![point(0.2, 0.0, 10.0), point(0.1, 0.0, 10.0)],
-        };
+        let bad = FlapDynamics::new(vec![point(0.2, 0.0, 10.0), point(0.1, 0.0, 10.0)]);
         assert_eq!(bad.validate(), Err(FlapTableError::NotAscending(1)));
     }
 
@@ -437,11 +463,13 @@ mod tests {
         assert!((decay(&t, 0.2, -0.5) - 12.0).abs() < 1e-12);
         // Halfway in μ and in loading: (10 + 4)/2 and (8 + 4)/2, averaged.
         assert!((decay(&t, 0.1, -0.04) - 6.5).abs() < 1e-12);
-        let mut bad = grid();
-        bad.points[4].loading = -0.5;
+        let mut bad = points();
+        bad[4].loading = -0.5;
+        let bad = FlapDynamics::new(bad);
         assert_eq!(bad.validate(), Err(FlapTableError::LoadingNotAscending(4)));
-        let mut bad = grid();
-        bad.points[4].mu_z += 0.01;
+        let mut bad = points();
+        bad[4].mu_z += 0.01;
+        let bad = FlapDynamics::new(bad);
         assert_eq!(bad.validate(), Err(FlapTableError::ColumnTrim(4)));
     }
 }

@@ -115,7 +115,7 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
         load_lag_s: map.header.load_lag_s,
         lock_number: map.header.lock_number,
         filled_nodes: map.header.filled_nodes,
-        flap_points: map.header.flap.points.len(),
+        flap_points: map.header.flap.points().len(),
         flap_trims: map.header.flap.trims(),
     })
 }
@@ -124,7 +124,7 @@ pub fn info(a: &InfoArgs) -> Result<String> {
     let mut p = sim_core::config::load(&a.config)?;
     let map = rotor_map::install(&mut p, &a.map, &a.config)?;
     let h = &map.header;
-    let pts = &h.flap.points;
+    let pts = h.flap.points();
     let flap = match (pts.first(), pts.last()) {
         (Some(a), Some(b)) => {
             let trims = h.flap.trims();
