@@ -81,7 +81,7 @@ fn advance_ratios(p: &Params, m: &Model) -> (f64, f64) {
     let q = crate::surrogate::hub_query(p, m.state(), &Stick::default());
     let tip = p.rotor.nominal_speed * p.rotor.radius;
     let v = q.hub_air_velocity;
-    ((v.x * v.x + v.y * v.y).sqrt() / tip, v.z / tip)
+    (crate::surrogate::advance_ratio(v, tip), v.z / tip)
 }
 
 /// ∂(a0, a1s, b1s)/∂(β0, β1c, β1s): how the tip-path plane (fitted to the
@@ -139,7 +139,7 @@ impl FlapPoint {
         let t_inv = t6
             .clone()
             .try_inverse()
-            .ok_or(LinearError::SingularEliminated)?;
+            .ok_or(LinearError::SingularTipPath)?;
         let n = N_BODY;
         let a_ff = &t6 * a.view((n, n), (N_FLAP, N_FLAP)) * &t_inv;
         let a_bf = a.view((0, n), (6, N_FLAP)) * &t_inv;

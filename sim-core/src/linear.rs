@@ -64,6 +64,10 @@ pub enum LinearError {
     Dof(usize),
     #[error("the rotor, held about the point, diverged before it settled")]
     Diverged,
+    #[error(
+        "the tip-path plane does not follow the hinge flapping there: its derivative is singular"
+    )]
+    SingularTipPath,
     #[error("a surrogate rotor has no blade states: only the 6-DOF (or the full, 0) model exists, not {0}")]
     NoBladeStates(usize),
 }

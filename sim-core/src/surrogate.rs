@@ -252,7 +252,7 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
 
 /// In-plane advance ratio of a hub moving through the air at `v_air`
 /// (shaft axes).
-fn advance_ratio(v_air: Vec3, tip_speed: f64) -> f64 {
+pub(crate) fn advance_ratio(v_air: Vec3, tip_speed: f64) -> f64 {
     (v_air.x * v_air.x + v_air.y * v_air.y).sqrt() / tip_speed
 }
 
