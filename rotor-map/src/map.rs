@@ -108,23 +108,20 @@ impl RotorMap {
     /// longitudinal stick at 10 kt against 0.06 % without, and cost a
     /// third more values per lookup, so it went.)
     pub fn interpolate(&self, x: [f64; 4]) -> [f64; K] {
-        self.interpolate_cells(&self.header.axes.locate(x), Needed::All)
+        let sums = self.interpolate_cells(&self.header.axes.locate(x), Needed::All);
+        std::array::from_fn(|i| sums.at(i))
     }
 
-    /// [`RotorMap::interpolate`] at a located point, in file order; the
-    /// output-only values are left zero unless `needed` is `All`.
-    fn interpolate_cells(&self, cells: &[(usize, f64); 4], needed: Needed) -> [f64; K] {
+    /// The values at a located point, in memory order; the output-only
+    /// values are left zero unless `needed` is `All`.
+    fn interpolate_cells(&self, cells: &[(usize, f64); 4], needed: Needed) -> Sums {
         let n = match needed {
             Needed::All => K,
             Needed::Dynamics => N_DYNAMIC,
         };
-        let mut sums = [0.0; K];
-        self.accumulate(cells, 0..n, &mut sums);
-        let mut out = [0.0; K];
-        for (&s, &i) in sums.iter().zip(&MEMORY_ORDER).take(n) {
-            out[i] = s;
-        }
-        out
+        let mut sums = Sums([0.0; K]);
+        self.accumulate(cells, 0..n, &mut sums.0);
+        sums
     }
 
     /// Multilinear sum of values `range` of the 16 corners into `out`.
@@ -175,6 +172,18 @@ impl RotorMap {
             cells: self.header.axes.locate(w.x),
             w,
         }
+    }
+}
+
+/// Interpolated values in memory order ([`MEMORY_ORDER`]), read by file
+/// index: no second copy to put them back in file order.
+struct Sums([f64; K]);
+
+impl Sums {
+    /// Value `i` in file order.
+    #[inline(always)]
+    fn at(&self, i: usize) -> f64 {
+        self.0[MEMORY_PLACE[i]]
     }
 }
 
@@ -363,20 +372,21 @@ impl RotorMap {
         // The motion's sensitivities, in wind axes.
         let d = [f.w.a_w, p_w, q_w, q.rates.z];
         let val: [f64; NQ] = std::array::from_fn(|i| {
-            t[i] + (0..d.len())
-                .map(|j| t[SENS + j * NQ + i] * d[j])
-                .sum::<f64>()
+            t.at(i)
+                + (0..d.len())
+                    .map(|j| t.at(SENS + j * NQ + i) * d[j])
+                    .sum::<f64>()
         });
         let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
         let nrev: [f64; NLOADS] =
-            std::array::from_fn(|i| t[NREV_COS + i] * cn + t[NREV_SIN + i] * sn);
+            std::array::from_fn(|i| t.at(NREV_COS + i) * cn + t.at(NREV_SIN + i) * sn);
         let mut unaccelerated = f.loads(&val);
         unaccelerated.force_nrev = f.back(nrev[0], nrev[1], nrev[2]);
         unaccelerated.moment_nrev = f.back(nrev[3], nrev[4], nrev[5]);
         // The acceleration sensitivities are tabulated in wind axes: turned
         // to shaft axes, a unit ω̇x is (c, −s) in (ṗ_w, q̇_w) and a unit ω̇y
         // (s, c); the same for the hub's in-plane acceleration.
-        let sens = |j: usize| -> [f64; NQ] { std::array::from_fn(|i| t[SENS + j * NQ + i]) };
+        let sens = |j: usize| -> [f64; NQ] { std::array::from_fn(|i| t.at(SENS + j * NQ + i)) };
         let (pd, qd, rd) = (sens(4), sens(5), sens(6));
         let (ax, ay, az) = (sens(7), sens(8), sens(9));
         let mix = |a: f64, b: f64, x: &[f64; NQ], y: &[f64; NQ]| -> [f64; NQ] {
