@@ -120,11 +120,12 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // issue 6; the check must say so, not hide it. With the flap dynamics
     // on a grid of loadings, settling at the map's own tip-path plane, the
     // lateral step stays inside for its first 2.82 s and the doublet for
-    // 1.73 s (session 9; with the flap dynamics of the level trims only,
+    // 1.82 s (session 10: the flap dynamics turn with the wind, 1.73 s
+    // before, when n_z left first; session 9, with the flap dynamics of the level trims only,
     // 2.21 and 1.44 s; session 6, flap-carried loads on their own
     // filters: 2.30 and 0.27 s; marched values 1.8 s; a first-order lag
     // 0.25 s).
-    for (name, inside_s) in [("lat-step", 2.7), ("pedal-doublet", 1.6)] {
+    for (name, inside_s) in [("lat-step", 2.7), ("pedal-doublet", 1.76)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

@@ -16,7 +16,9 @@
 
 use crate::airframe::{self, AirframeLoads, RotorWake};
 use crate::controls::Stick;
-use crate::dynamics::{cholesky, put3, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC};
+use crate::dynamics::{
+    cholesky, put3, solve6, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC,
+};
 use crate::flap_dynamics::{self, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
 use crate::params::Params;
@@ -88,6 +90,9 @@ pub struct SurrogateBody {
     /// positive definite (if not, the inertia data are bad and every
     /// acceleration is NaN).
     mass_matrix: [[f64; 6]; 6],
+    /// Its inverse (NaN if it is singular), to turn a load back into the
+    /// accelerations it gives.
+    mass_inverse: [[f64; 6]; 6],
     positive_definite: bool,
 }
 
@@ -105,7 +110,12 @@ impl SurrogateBody {
             a[k][k] += p.fuselage_mass;
         }
         put3(&mut a, 3, 3, &i_f);
-        let mass_matrix = std::array::from_fn(|r| std::array::from_fn(|c| a[r][c]));
+        let mass_matrix: [[f64; 6]; 6] = std::array::from_fn(|r| std::array::from_fn(|c| a[r][c]));
+        let columns: [[f64; 6]; 6] = std::array::from_fn(|c| {
+            let unit = std::array::from_fn(|r| f64::from(u8::from(r == c)));
+            solve6(mass_matrix, unit).unwrap_or([f64::NAN; 6])
+        });
+        let mass_inverse = std::array::from_fn(|r| std::array::from_fn(|c| columns[c][r]));
         let (lag_c, lag_k) = p.rotor.lag_restraint(p.physics.lag_damper);
         let flap_stiffness = p.rotor.hinge_offset * p.rotor.mass.s1 / p.rotor.mass.s2;
         let lag_hinge = LagHinge {
@@ -121,6 +131,7 @@ impl SurrogateBody {
             lag_hinge,
             modes: LoadModes::at(p.rotor.nominal_speed, tau, &lag_hinge),
             mass_matrix,
+            mass_inverse,
             positive_definite: cholesky(&mut a, 6),
         }
     }
@@ -248,6 +259,49 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
         }
     }
     j
+}
+
+/// cos and sin of the angle from the level trims' direction of the hub's
+/// in-plane airspeed to that of `v_air` (shaft axes). Shaft x points aft,
+/// so the trims' hub moves along −x (within 0.2° at 115 kt: a sideslip of
+/// 0.6 ft/s); with no in-plane airspeed, none (1, 0).
+fn from_identified_wind(v_air: Vec3) -> (f64, f64) {
+    let v_xy = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt();
+    if v_xy > 1e-9 {
+        (-v_air.x / v_xy, -v_air.y / v_xy)
+    } else {
+        (1.0, 0.0)
+    }
+}
+
+/// Flap coordinates turned about the shaft by the angle whose cosine and
+/// sine are (c, s): (a1s, b1s) and their rates turn like the x, y of a
+/// vector (η = a0 − a1s cos ψ − b1s sin ψ), the coning does not.
+fn turn_flap(x: &[f64], c: f64, s: f64) -> [f64; N_FLAP] {
+    let mut out = [0.0; N_FLAP];
+    out.copy_from_slice(&x[..N_FLAP]);
+    for k in [1, 4] {
+        out[k] = c * x[k] - s * x[k + 1];
+        out[k + 1] = s * x[k] + c * x[k + 1];
+    }
+    out
+}
+
+impl SurrogateBody {
+    /// The accelerations `a` (shaft axes, about the cg) a hub load gives,
+    /// with that load turned about the shaft by (c, s): M⁻¹ R M a. The hub
+    /// force and moment turn; the body, whose inertia is not axisymmetric,
+    /// answers the turned load.
+    fn turn_hub_load(&self, a: [f64; 6], r_hub: Vec3, c: f64, s: f64) -> [f64; 6] {
+        let m = |r: usize| (0..6).map(|k| self.mass_matrix[r][k] * a[k]).sum::<f64>();
+        let f = Vec3::new(m(0), m(1), m(2));
+        let hub_moment = Vec3::new(m(3), m(4), m(5)) - r_hub.cross(f);
+        let turn = |v: Vec3| Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
+        let (f, hub_moment) = (turn(f), turn(hub_moment));
+        let moment = hub_moment + r_hub.cross(f);
+        let l = [f.x, f.y, f.z, moment.x, moment.y, moment.z];
+        std::array::from_fn(|r| (0..6).map(|k| self.mass_inverse[r][k] * l[k]).sum())
+    }
 }
 
 /// In-plane advance ratio of a hub moving through the air at `v_air`
@@ -384,18 +438,26 @@ pub fn evaluate(
     let (hub_qs, wdot_qs) = (qa(0) + qa(3).cross(r_hub), qa(3));
     // The flapping's departure from its settled value, the tip-path plane
     // of the quasi-static answer, adds to them.
+    // The rotor is axisymmetric, so its flap dynamics act in the hub-wind
+    // frame: identified at level trims, they turn with the wind's
+    // direction away from the trims' (sideslip).
+    let (wc, ws) = from_identified_wind(v_air);
     let flapping = s.flap().map(|f| {
         let tpp = answer.tpp_at(hub_qs, wdot_qs);
-        let settled = flap_dynamics::settled(tpp);
-        f.answer((mu, mu_z), &settled, &x[FLAP..FLAP + N_FLAP])
+        let settled = turn_flap(&flap_dynamics::settled(tpp), wc, -ws);
+        let x_w = turn_flap(&x[FLAP..FLAP + N_FLAP], wc, -ws);
+        let mut a = f.answer((mu, mu_z), &settled, &x_w);
+        a.rate = turn_flap(&a.rate, wc, ws);
+        a
     });
     let mut core = quasi_static;
     if let (Some(fa), BodyMode::Free | BodyMode::Held) = (&flapping, mode) {
         let dv = c_sb.mul_vec(Vec3::from_array([0, 1, 2].map(|i| fa.acceleration[i])));
         let dw = c_sb.mul_vec(Vec3::from_array([3, 4, 5].map(|i| fa.acceleration[i])));
-        for k in 0..3 {
-            core[k] += dv.to_array()[k];
-            core[3 + k] += dw.to_array()[k];
+        let a_w = [dv.x, dv.y, dv.z, dw.x, dw.y, dw.z];
+        let a = body.turn_hub_load(a_w, r_hub, wc, ws);
+        for k in 0..6 {
+            core[k] += a[k];
         }
     }
     let wdot_s = Vec3::new(core[3], core[4], core[5]);
@@ -501,4 +563,49 @@ fn tips_from_tpp(p: &Params, psi: f64, tpp: &[f64; 3]) -> ([Vec3; MAX_BLADES], [
         az[i] = psi_i;
     }
     (tips, az)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flap_turn_keeps_the_coning_and_undoes() {
+        let x = [0.05, 0.02, -0.01, 0.3, -0.2, 0.1];
+        let (c, s) = (0.6, 0.8);
+        let y = turn_flap(&x, c, s);
+        assert_eq!((y[0], y[3]), (x[0], x[3]));
+        // (a1s, b1s) = (0.02, −0.01) turned by 53.13°.
+        assert!((y[1] - (0.6 * 0.02 + 0.8 * 0.01)).abs() < 1e-15);
+        let back = turn_flap(&y, c, -s);
+        assert!(back.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-15));
+    }
+
+    #[test]
+    fn a_turned_hub_load_is_the_load_turned() {
+        let p = crate::config::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml"),
+        )
+        .unwrap();
+        let body = SurrogateBody::of(&p, 0.1);
+        let r_hub = p.rotor.shaft_from_body.mul_vec(p.rotor.hub);
+        let a = [0.3, -0.2, 1.5, 0.04, -0.03, 0.01];
+        // Not turned: the same accelerations.
+        let same = body.turn_hub_load(a, r_hub, 1.0, 0.0);
+        assert!(
+            same.iter().zip(&a).all(|(x, y)| (x - y).abs() < 1e-12),
+            "{same:?}"
+        );
+        // Turned by 90°: M a' is the hub force and moment of M a turned.
+        let turned = body.turn_hub_load(a, r_hub, 0.0, 1.0);
+        let load = |a: &[f64; 6]| -> (Vec3, Vec3) {
+            let m = |r: usize| (0..6).map(|k| body.mass_matrix[r][k] * a[k]).sum::<f64>();
+            let f = Vec3::new(m(0), m(1), m(2));
+            (f, Vec3::new(m(3), m(4), m(5)) - r_hub.cross(f))
+        };
+        let ((f, h), (f2, h2)) = (load(&a), load(&turned));
+        let close = |u: Vec3, v: Vec3| (u - v).norm() < 1e-9 * (1.0 + v.norm());
+        assert!(close(f2, Vec3::new(-f.y, f.x, f.z)), "{f2:?} vs {f:?}");
+        assert!(close(h2, Vec3::new(-h.y, h.x, h.z)), "{h2:?} vs {h:?}");
+    }
 }

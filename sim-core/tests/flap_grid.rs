@@ -72,3 +72,50 @@ fn issue6_flap_damping_falls_with_the_loading() {
     assert!(d_hi < 0.6 * d0, "loaded {d_hi} against the trim's {d0}");
     assert!(d_lo > 0.9 * d0, "unloaded {d_lo} against the trim's {d0}");
 }
+
+/// The rotor is axisymmetric, so its flap dynamics turn with the wind: a
+/// surrogate carries them in the hub-wind frame (docs/ROTOR_MAP.md, "Flap
+/// dynamics in sideslip"). The body held at 115 kt with its air turned by
+/// 20° in body axes (−20° about the shaft, whose z points up) gives an
+/// A_ff that the trim's, turned by that angle, matches about twice as well
+/// as the trim's unturned (measured: 24.8 against 47.3, |A_ff| 751).
+#[test]
+fn issue6_flap_dynamics_turn_with_the_wind() {
+    let (p, t) = psh_at_115_kt();
+    let trim = &FlapPoint::column(&p, &t, &[]).unwrap()[0];
+    let beta = 20f64.to_radians();
+    let mut m = sim_core::trim::trimmed_model(&p, &t);
+    let mut s = *m.state();
+    let (u, v) = (s.x[sim_core::state::VEL], s.x[sim_core::state::VEL + 1]);
+    let (sb, cb) = beta.sin_cos();
+    s.x[sim_core::state::VEL] = cb * u - sb * v;
+    s.x[sim_core::state::VEL + 1] = sb * u + cb * v;
+    m.set_state(s);
+    m.set_body_mode(sim_core::BodyMode::Held);
+    for _ in 0..12 * p.steps_per_rev {
+        m.step(&sim_core::Stick::default()).unwrap();
+    }
+    let mut held = t.clone();
+    held.state = *m.state();
+    let turned_air = &FlapPoint::column(&p, &held, &[]).unwrap()[0];
+    // R acts on (a1s, b1s) and on their rates; the coning does not turn.
+    let r = nalgebra::DMatrix::from_fn(6, 6, |i, j| {
+        let (s, c) = (-beta).sin_cos();
+        match (i, j) {
+            (0, 0) | (3, 3) => 1.0,
+            (1, 1) | (2, 2) | (4, 4) | (5, 5) => c,
+            (1, 2) | (4, 5) => -s,
+            (2, 1) | (5, 4) => s,
+            _ => 0.0,
+        }
+    });
+    let a = |x: &FlapPoint| nalgebra::DMatrix::from_fn(6, 6, |i, j| x.a_ff[i][j]);
+    let held_a = a(turned_air);
+    let turned = (&r * a(trim) * r.transpose() - &held_a).norm();
+    let unturned = (a(trim) - &held_a).norm();
+    assert!(turned < 0.6 * unturned, "{turned} vs {unturned}");
+    // Turned the other way it is worse than not at all: the sign is the
+    // shaft's.
+    let wrong = (r.transpose() * a(trim) * &r - &held_a).norm();
+    assert!(wrong > unturned, "{wrong} vs {unturned}");
+}
