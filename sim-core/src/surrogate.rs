@@ -264,7 +264,9 @@ fn direct_jacobian(answer: &HubAnswer, r_hub: Vec3) -> [[f64; 6]; 6] {
 /// cos and sin of the angle from the level trims' direction of the hub's
 /// in-plane airspeed to that of `v_air` (shaft axes). Shaft x points aft,
 /// so the trims' hub moves along −x (within 0.2° at 115 kt: a sideslip of
-/// 0.6 ft/s); with no in-plane airspeed, none (1, 0).
+/// 0.6 ft/s); with no in-plane airspeed, none (1, 0): there is no
+/// direction to hold, and at hover the flap dynamics are the same in every
+/// frame.
 fn from_identified_wind(v_air: Vec3) -> (f64, f64) {
     let v_xy = (v_air.x * v_air.x + v_air.y * v_air.y).sqrt();
     if v_xy > 1e-9 {
@@ -437,10 +439,9 @@ pub fn evaluate(
     let qa = |i: usize| Vec3::new(quasi_static[i], quasi_static[i + 1], quasi_static[i + 2]);
     let (hub_qs, wdot_qs) = (qa(0) + qa(3).cross(r_hub), qa(3));
     // The flapping's departure from its settled value, the tip-path plane
-    // of the quasi-static answer, adds to them.
-    // The rotor is axisymmetric, so its flap dynamics act in the hub-wind
-    // frame: identified at level trims, they turn with the wind's
-    // direction away from the trims' (sideslip).
+    // of the quasi-static answer, adds to them. The rotor is axisymmetric,
+    // so its flap dynamics, identified at level trims, turn with the
+    // wind's direction away from the trims' (sideslip).
     let (wc, ws) = from_identified_wind(v_air);
     let flapping = s.flap().map(|f| {
         let tpp = answer.tpp_at(hub_qs, wdot_qs);
