@@ -273,6 +273,12 @@ fn main() -> Result<()> {
                     100.0 * r.speedup_mean.unwrap_or(f64::NAN) / c
                 );
             }
+            if let (Some(us), Some(b)) = (r.airframe_us_mean, r.airframe_bound) {
+                println!(
+                    "  airframe alone (frame, fuselage, tails, tail rotor): {us:.3} µs an evaluation; \
+                     blade-element step over it: {b:.2}× (no rotor surrogate can pass this)"
+                );
+            }
         }
     }
     Ok(())

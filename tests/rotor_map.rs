@@ -198,6 +198,14 @@ fn issue6_every_command_flies_the_map() {
         s.contains("constant surrogate") && s.contains("ceiling (any surrogate"),
         "{s}"
     );
+    // ... and times the airframe alone, the bound no surrogate can pass.
+    let bound = s
+        .lines()
+        .find(|l| l.contains("airframe alone"))
+        .and_then(|l| l.split("blade-element step over it: ").nth(1))
+        .and_then(|t| t.split('×').next())
+        .and_then(|t| t.trim().parse::<f64>().ok());
+    assert!(bound.is_some_and(|b| b > 1.0), "{s}");
     let o = rotorlab(&["bench", "--seconds", "0.3", "--ceiling"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(

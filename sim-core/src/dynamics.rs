@@ -382,6 +382,29 @@ impl FlightFrame {
     }
 }
 
+/// The airframe's loads at state `st` as an evaluation computes them,
+/// whichever rotor flies: the flight frame and the fuselage, tails and tail
+/// rotor in it, with no rotor wake. Every evaluation pays for this, so
+/// `rotorlab bench --ceiling` times it to bound what any rotor surrogate
+/// can gain per step.
+pub fn airframe_loads_at(p: &Params, st: &StateVector, pilot: &Stick) -> AirframeLoads {
+    let f = FlightFrame::of(p, st, pilot);
+    let wake = RotorWake {
+        wake_skew: 0.0,
+        a1s: 0.0,
+        induced_velocity: 0.0,
+    };
+    airframe::loads(
+        p,
+        f.v_b,
+        f.w_b,
+        f.wind_b,
+        (f.air.rho, f.air.sound_speed),
+        f.swash.tail_rotor,
+        wake,
+    )
+}
+
 /// Time derivative of the state for pilot inputs `pilot` (inches, added to
 /// the trim offsets). Fills `out` when given.
 pub fn evaluate(

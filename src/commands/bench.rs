@@ -79,6 +79,13 @@ pub struct BenchReport {
     /// blade-element cost over its cost (mean).
     pub ceiling: Option<BenchFigures>,
     pub ceiling_speedup_mean: Option<f64>,
+    /// With `--ceiling`: one evaluation of the airframe alone (flight
+    /// frame, fuselage, tails, tail rotor) at the start, µs, and the
+    /// blade-element step over it. Every model step evaluates the airframe
+    /// at least once, so no rotor surrogate, however cheap, and no cheaper
+    /// body equations can make a step faster than that ratio.
+    pub airframe_us_mean: Option<f64>,
+    pub airframe_bound: Option<f64>,
 }
 
 /// A surrogate that answers the same loads whatever it is asked: the
@@ -115,6 +122,49 @@ fn frozen(p: &sim_core::Params) -> Option<sim_core::Params> {
     let mut c = p.clone();
     c.rotor_model = sim_core::Rotor::surrogate(&c, Arc::new(f));
     Some(c)
+}
+
+/// The airframe alone, evaluated over and over at one state (see
+/// [`BenchReport::airframe_us_mean`]).
+struct AirframeTimer {
+    p: sim_core::Params,
+    state: sim_core::state::StateVector,
+    calls: u64,
+    wall_us: f64,
+}
+
+impl AirframeTimer {
+    fn new(p: sim_core::Params) -> AirframeTimer {
+        let state = *Model::new(p.clone()).state();
+        AirframeTimer {
+            p,
+            state,
+            calls: 0,
+            wall_us: 0.0,
+        }
+    }
+
+    /// 100 evaluations, timed as a whole; `black_box` keeps the compiler
+    /// from hoisting or dropping them.
+    fn chunk(&mut self) {
+        use std::hint::black_box;
+        const CALLS: u64 = 100;
+        let u = Stick::default();
+        let t = Instant::now();
+        for _ in 0..CALLS {
+            black_box(sim_core::dynamics::airframe_loads_at(
+                black_box(&self.p),
+                black_box(&self.state),
+                black_box(&u),
+            ));
+        }
+        self.wall_us += t.elapsed().as_secs_f64() * 1e6;
+        self.calls += CALLS;
+    }
+
+    fn us_mean(&self) -> f64 {
+        self.wall_us / self.calls.max(1) as f64
+    }
 }
 
 /// A model stepped from a fixed state, restored every so often.
@@ -216,6 +266,7 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
     if a.ceiling && ceiling.is_none() {
         bail!("--ceiling needs a rotor map (--rotor map FILE)");
     }
+    let mut airframe = a.ceiling.then(|| AirframeTimer::new(p.clone()));
     let dt = p.dt();
     let spr = p.steps_per_rev;
     let mut runners: Vec<Runner> = std::iter::once(Runner::new(p))
@@ -229,6 +280,9 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         rounds += 1;
         for r in runners.iter_mut() {
             r.chunk(a.reset_every);
+        }
+        if let Some(t) = airframe.as_mut() {
+            t.chunk();
         }
     }
     let wall = t0.elapsed().as_secs_f64();
@@ -253,6 +307,11 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
             .as_ref()
             .zip(ceiling.as_ref())
             .map(|(b, c)| b.step_us_mean / c.step_us_mean),
+        airframe_us_mean: airframe.as_ref().map(AirframeTimer::us_mean),
+        airframe_bound: blade_element
+            .as_ref()
+            .zip(airframe.as_ref())
+            .map(|(b, t)| b.step_us_mean / t.us_mean()),
         figures,
         blade_element,
         ceiling,
