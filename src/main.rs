@@ -78,6 +78,12 @@ fn main() -> Result<()> {
         Command::RotorMap(rotor_map::RotorMapCommand::Check(a)) => {
             let r = rotorlab::commands::rotor_check::run(&a, &mut |s| eprintln!("{s}"))?;
             print!("{}", r.table());
+            if let Some(dir) = &a.plots {
+                eprintln!(
+                    "plots: {} (trim.svg and one SVG per response)",
+                    dir.display()
+                );
+            }
             if !r.passed {
                 std::process::exit(1);
             }

@@ -32,6 +32,10 @@ fn build(resolution: &str, name: &str) -> PathBuf {
 }
 
 fn check(map: &Path) -> CheckReport {
+    check_with_plots(map, None)
+}
+
+fn check_with_plots(map: &Path, plots: Option<PathBuf>) -> CheckReport {
     let a = CheckArgs {
         map: map.to_path_buf(),
         config: root().join("configs/psh.toml"),
@@ -39,6 +43,7 @@ fn check(map: &Path) -> CheckReport {
         response_speed: 115.0,
         seconds: 5.0,
         json: None,
+        plots,
     };
     let r = rotor_check::run(&a, &mut |_| {}).unwrap();
     eprintln!("{}\n{}", map.display(), r.table());
@@ -139,7 +144,20 @@ fn issue6_default_map_against_the_blade_element_rotor() {
 
 #[test]
 fn issue6_a_coarse_map_is_caught() {
-    let r = check(&build("3", "coarse.rmap"));
+    let map = build("3", "coarse.rmap");
+    let plots = map.with_file_name("coarse-plots");
+    let r = check_with_plots(&map, Some(plots.clone()));
+    // The plots say what the table says: each response's title gives its
+    // verdict, and every panel carries its band.
+    let svg = |name: &str| std::fs::read_to_string(plots.join(format!("{name}.svg"))).unwrap();
+    assert!(svg("trim").contains("band ±"));
+    // (A response the map could not fly has no bands and no plot.)
+    for resp in r.responses.iter().filter(|x| !x.bands.is_empty()) {
+        let s = svg(resp.input);
+        let inside = resp.bands.iter().all(|b| b.first_out_s.is_none());
+        assert!(s.contains("band ±"), "{}", resp.input);
+        assert_eq!(s.contains("inside every band"), inside, "{}", resp.input);
+    }
     let trim_out = r.trim.iter().filter(|t| !t.pass).count();
     let impulses_out = r
         .responses

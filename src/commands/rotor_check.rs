@@ -6,11 +6,11 @@
 use crate::commands::response::{self, ResponseArgs};
 use crate::commands::rotor::RotorArgs;
 use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::Parser;
 use serde::Serialize;
 use sim_core::trim::TrimCondition;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Level-flight trim bands: pitch (deg), each control (% of travel),
 /// torque (% of the reference's).
@@ -48,6 +48,12 @@ pub struct CheckArgs {
     /// Also write the report here (JSON).
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also draw the comparison into this folder (SVG): `trim.svg`, the
+    /// differences against airspeed with their bands, and one file per
+    /// response, both models' increments with the band about the
+    /// blade-element one.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -129,15 +135,21 @@ fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::R
     response::simulate(&w.r)
 }
 
-fn compare(
-    input: &'static str,
-    be: &response::Response,
-    map: &response::Response,
-) -> ResponseAgreement {
-    let inc = |r: &response::Response, k: usize, i: usize| r.nonlinear[k][i] - r.nonlinear[0][i];
-    let n = be.time.len().min(map.time.len());
-    let peak = |i: usize| (0..n).map(|k| inc(be, k, i).abs()).fold(0.0, f64::max);
-    let spec: [(&'static str, usize, f64); 5] = [
+/// Increment of response column `i` at sample `k` from the trim.
+fn increment(r: &response::Response, k: usize, i: usize) -> f64 {
+    r.nonlinear[k][i] - r.nonlinear[0][i]
+}
+
+/// The short-term bands judged: each quantity, its response column and
+/// its half-width, the rate bands widened to 10 % of the blade-element
+/// response's peak when that is larger.
+fn spec(be: &response::Response, n: usize) -> [(&'static str, usize, f64); 5] {
+    let peak = |i: usize| {
+        (0..n)
+            .map(|k| increment(be, k, i).abs())
+            .fold(0.0, f64::max)
+    };
+    [
         ("pitch attitude (deg)", 7, PITCH_DEG),
         ("pitch rate (deg/s)", 4, PITCH_RATE_DPS),
         ("normal acceleration (g)", 8, NZ_G),
@@ -151,8 +163,17 @@ fn compare(
             5,
             YAW_RATE_DPS.max(RATE_FRACTION * peak(5)),
         ),
-    ];
-    let bands: Vec<Band> = spec
+    ]
+}
+
+fn compare(
+    input: &'static str,
+    be: &response::Response,
+    map: &response::Response,
+) -> ResponseAgreement {
+    let inc = increment;
+    let n = be.time.len().min(map.time.len());
+    let bands: Vec<Band> = spec(be, n)
         .iter()
         .map(|&(quantity, i, band)| {
             let (mut worst, mut at_s, mut first_out_s) = (0.0f64, 0.0, None);
@@ -187,6 +208,10 @@ fn compare(
 pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport> {
     if !(a.seconds > 0.0 && a.seconds <= 60.0) {
         bail!("--seconds must be between 0 and 60, got {}", a.seconds);
+    }
+    // Before the work, so that a folder that cannot be made costs nothing.
+    if let Some(dir) = &a.plots {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let be = RotorArgs::default();
     let map = RotorArgs {
@@ -239,12 +264,22 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
             }
         })
         .collect();
+    if let Some(dir) = &a.plots {
+        plot_trim(&dir.join("trim.svg"), &trim)?;
+    }
     let mut responses = Vec::new();
     for input in RESPONSES {
         progress(&format!("{input} at {} kt", a.response_speed));
         let rb = response(a, &be, input)?;
         responses.push(match response(a, &map, input) {
-            Ok(rm) => compare(input, &rb, &rm),
+            Ok(rm) => {
+                let agreement = compare(input, &rb, &rm);
+                if let Some(dir) = &a.plots {
+                    let path = dir.join(format!("{input}.svg"));
+                    plot_response(&path, a.response_speed, &agreement, &rb, &rm)?;
+                }
+                agreement
+            }
             Err(e) => ResponseAgreement {
                 input,
                 bands: Vec::new(),
@@ -264,6 +299,116 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
     }
     Ok(report)
+}
+
+/// A band drawn as one closed line: along its upper edge, back along its
+/// lower one.
+fn outline(upper: Vec<(f64, f64)>, lower: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let first = upper.first().copied();
+    let mut v = upper;
+    v.extend(lower.into_iter().rev());
+    v.extend(first);
+    v
+}
+
+/// The trim differences against airspeed, each panel with its band.
+fn plot_trim(path: &Path, trim: &[TrimAgreement]) -> Result<()> {
+    use crate::plot::{panels, Panel, Series};
+    let series = |name: &str, f: &dyn Fn(&TrimAgreement) -> f64| {
+        Series::line(
+            name,
+            trim.iter()
+                .map(|t| (t.airspeed_kt, f(t)))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let kt = trim.iter().map(|t| t.airspeed_kt);
+    let (lo, hi) = (
+        kt.clone().fold(f64::INFINITY, f64::min),
+        kt.fold(0.0, f64::max),
+    );
+    let band = |half: f64| {
+        let along = |v: f64| vec![(lo, v), (hi, v)];
+        Series::limit(format!("band ±{half}"), outline(along(half), along(-half)))
+    };
+    let mut pitch = vec![series("pitch", &|t| t.pitch_diff_deg)];
+    pitch.push(band(TRIM_PITCH_DEG));
+    let mut controls: Vec<Series> = ["lateral", "longitudinal", "collective", "pedal"]
+        .iter()
+        .enumerate()
+        .map(|(i, name)| series(name, &|t| t.control_diff_pct[i]))
+        .collect();
+    controls.push(band(TRIM_CONTROL_PCT));
+    let mut torque = vec![series("torque", &|t| t.torque_diff_pct)];
+    torque.push(band(TRIM_TORQUE_PCT));
+    panels(
+        path,
+        "level-flight trim: map − blade-element rotor (dashed: FAA bands)",
+        "airspeed (kt)",
+        &[
+            Panel {
+                y_label: "pitch difference (deg)".into(),
+                series: pitch,
+            },
+            Panel {
+                y_label: "control difference (% of travel)".into(),
+                series: controls,
+            },
+            Panel {
+                y_label: "torque difference (%)".into(),
+                series: torque,
+            },
+        ],
+    )
+}
+
+/// One response: both models' increments from their trims, each judged
+/// quantity in its own panel with the band about the blade-element one.
+fn plot_response(
+    path: &Path,
+    speed_kt: f64,
+    agreement: &ResponseAgreement,
+    be: &response::Response,
+    map: &response::Response,
+) -> Result<()> {
+    use crate::plot::{panels, Panel, Series};
+    let n = be.time.len().min(map.time.len());
+    let trace = |r: &response::Response, i: usize, off: f64| -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|k| (r.time[k], increment(r, k, i) + off))
+            .collect()
+    };
+    let all: Vec<Panel> = spec(be, n)
+        .iter()
+        .map(|&(quantity, i, band)| Panel {
+            y_label: quantity.into(),
+            series: vec![
+                Series::line("blade-element rotor", trace(be, i, 0.0)),
+                Series::line("rotor map", trace(map, i, 0.0)),
+                Series::limit(
+                    format!("band ±{band:.2}"),
+                    outline(trace(be, i, band), trace(be, i, -band)),
+                ),
+            ],
+        })
+        .collect();
+    let verdict = agreement
+        .bands
+        .iter()
+        .filter_map(|b| b.first_out_s.map(|t| (t, b.quantity)))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or("inside every band".to_string(), |(t, q)| {
+            format!("out from {t:.2} s: {q}")
+        });
+    panels(
+        path,
+        &format!(
+            "{} at {speed_kt} kt, increments from trim: {verdict}",
+            agreement.input
+        ),
+        "time (s)",
+        &all,
+    )
 }
 
 impl CheckReport {
