@@ -171,14 +171,13 @@ fn compare(
     be: &response::Response,
     map: &response::Response,
 ) -> ResponseAgreement {
-    let inc = increment;
     let n = be.time.len().min(map.time.len());
     let bands: Vec<Band> = spec(be, n)
         .iter()
         .map(|&(quantity, i, band)| {
             let (mut worst, mut at_s, mut first_out_s) = (0.0f64, 0.0, None);
             for k in 0..n {
-                let d = (inc(map, k, i) - inc(be, k, i)).abs();
+                let d = (increment(map, k, i) - increment(be, k, i)).abs();
                 if d > worst || !d.is_finite() {
                     (worst, at_s) = (d, be.time[k]);
                 }
