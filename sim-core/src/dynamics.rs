@@ -354,6 +354,23 @@ impl FlightFrame {
         }
     }
 
+    /// The airframe's loads in this frame (body axes, about the cg) with the
+    /// main rotor's `wake`; none with the airframe's aerodynamics off.
+    pub(crate) fn airframe(&self, p: &Params, wake: RotorWake) -> AirframeLoads {
+        if !p.physics.airframe_aero {
+            return AirframeLoads::default();
+        }
+        airframe::loads(
+            p,
+            self.v_b,
+            self.w_b,
+            self.wind_b,
+            (self.air.rho, self.air.sound_speed),
+            self.swash.tail_rotor,
+            wake,
+        )
+    }
+
     /// The body's kinematics (free flight only), the azimuth and the yaw
     /// filter into `dx`, given the body accelerations.
     pub(crate) fn kinematics(
@@ -388,21 +405,12 @@ impl FlightFrame {
 /// `rotorlab bench --ceiling` times it to bound what any rotor surrogate
 /// can gain per step.
 pub fn airframe_loads_at(p: &Params, st: &StateVector, pilot: &Stick) -> AirframeLoads {
-    let f = FlightFrame::of(p, st, pilot);
     let wake = RotorWake {
         wake_skew: 0.0,
         a1s: 0.0,
         induced_velocity: 0.0,
     };
-    airframe::loads(
-        p,
-        f.v_b,
-        f.w_b,
-        f.wind_b,
-        (f.air.rho, f.air.sound_speed),
-        f.swash.tail_rotor,
-        wake,
-    )
+    FlightFrame::of(p, st, pilot).airframe(p, wake)
 }
 
 /// Time derivative of the state for pilot inputs `pilot` (inches, added to
@@ -423,11 +431,8 @@ pub fn evaluate(
     let frame = FlightFrame::of(p, st, pilot);
     let FlightFrame {
         c_eb,
-        v_b,
-        w_b,
         altitude,
         air,
-        wind_b,
         stick,
         swash,
         omega,
@@ -677,24 +682,14 @@ pub fn evaluate(
     let wake_skew = p.inflow.wake_skew(&lam, &inflow_in);
 
     // Airframe loads (body axes, about the cg).
-    let af = if p.physics.airframe_aero {
-        let wake = RotorWake {
+    let af = frame.airframe(
+        p,
+        RotorWake {
             wake_skew,
             a1s: tpp[1],
             induced_velocity: lam[0] * tip_speed,
-        };
-        airframe::loads(
-            p,
-            v_b,
-            w_b,
-            wind_b,
-            (air.rho, air.sound_speed),
-            swash.tail_rotor,
-            wake,
-        )
-    } else {
-        AirframeLoads::default()
-    };
+        },
+    );
     let (f_air, m_air) = (af.force, af.moment);
 
     // Fuselage rigid body at the cg.

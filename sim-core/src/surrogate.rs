@@ -14,7 +14,7 @@
 //! those modes and the flap coordinates, the first inflow slot the lagged
 //! λ_i.
 
-use crate::airframe::{self, AirframeLoads, RotorWake};
+use crate::airframe::RotorWake;
 use crate::controls::Stick;
 use crate::dynamics::{
     cholesky, put3, solve6, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC,
@@ -327,10 +327,7 @@ pub fn evaluate(
     let rot = &p.rotor;
     let frame = FlightFrame::of(p, st, pilot);
     let FlightFrame {
-        v_b,
-        w_b,
         air,
-        wind_b,
         stick,
         swash,
         omega,
@@ -387,24 +384,14 @@ pub fn evaluate(
     // it, else the quasi-static tilt lagged.
     let flap_tpp = s.flap().map(|_| [x[FLAP], x[FLAP + 1], x[FLAP + 2]]);
 
-    let af = if p.physics.airframe_aero {
-        let wake = RotorWake {
+    let af = frame.airframe(
+        p,
+        RotorWake {
             wake_skew,
             a1s: flap_tpp.map_or(felt[TILT], |t| t[1]),
             induced_velocity: lam_i * tip_speed,
-        };
-        airframe::loads(
-            p,
-            v_b,
-            w_b,
-            wind_b,
-            (air.rho, air.sound_speed),
-            swash.tail_rotor,
-            wake,
-        )
-    } else {
-        AirframeLoads::default()
-    };
+        },
+    );
 
     // Fuselage plus rigid rotor about the cg (shaft axes), the direct loads
     // unaccelerated. The rotor's velocity-product terms are in the
