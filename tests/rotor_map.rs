@@ -215,11 +215,12 @@ fn issue6_every_command_flies_the_map() {
     );
     // `info` says what the map carries: the flap dynamics identified at the
     // level trims of its μ nodes (0, 0.05, 0.14, 0.26; the 0.4 one does
-    // not trim), each with its loadings.
+    // not trim) and at the fastest level trim short of it (μ 0.342), each
+    // with its loadings.
     let o = rotorlab(&["rotor-map", "info", m]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(s.contains(": 4 level trims, μ 0.000 to 0.2"), "{s}");
+    assert!(s.contains(": 5 level trims, μ 0.000 to 0.34"), "{s}");
     // A map has no blade states for a 10-DOF model, and says so.
     let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
     assert_eq!(o.status.code(), Some(1));

@@ -2,7 +2,7 @@
 //! built from, by the FAA Part 60 bands (rotorlab::commands::rotor_check),
 //! and a deliberately coarse map caught by the same checks.
 //!
-//! The default map takes about two and a half minutes to build on two
+//! The default map takes three to four and a half minutes to build on two
 //! cores; it is built once, in this process.
 
 use rotor_map::{file, ConfigId, Resolution};
@@ -36,10 +36,14 @@ fn check(map: &Path) -> CheckReport {
 }
 
 fn check_with_plots(map: &Path, plots: Option<PathBuf>) -> CheckReport {
+    check_at(map, "0:120:10", plots)
+}
+
+fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
     let a = CheckArgs {
         map: map.to_path_buf(),
         config: root().join("configs/psh.toml"),
-        speeds: "0:120:10".into(),
+        speeds: speeds.into(),
         response_speed: 115.0,
         seconds: 5.0,
         json: None,
@@ -108,11 +112,19 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         .iter()
         .map(|t| t.torque_diff_pct.abs())
         .fold(0.0, f64::max);
-    // The sheared grid puts the trims on node lines: +1.68 % measured (at
-    // 120 kt, the last trim before stall; 0.55 % at most up to 110 kt),
-    // against 2.3–3.5 % for plain grids of about the same size. (Before the
-    // nodes were shot periodic, session 5: 0.53 %, from biased values.)
-    assert!(worst_torque < 2.5, "{worst_torque}");
+    // The sheared grid puts the trims on node lines: +0.33 % measured (at
+    // 40 kt; +0.30 % at 120 kt) since the trim line runs to the top level
+    // speed on 17 μ nodes (session 12). Before, on 13 nodes with the shear
+    // held from 117 kt: +1.68 % at 120 kt; plain grids of about the same
+    // size 2.3–3.5 %.
+    assert!(worst_torque < 1.0, "{worst_torque}");
+    // Past 120 kt, up to 127.5 kt, still inside (+0.47 % torque at worst).
+    // With the shear held from 117 kt the map was 10.7 % off at 125 kt.
+    let fast = check_at(&map, "122.5:127.5:2.5", None);
+    assert_eq!(fast.trim.len(), 3);
+    for t in &fast.trim {
+        assert!(t.pass, "{t:?}");
+    }
     // The two impulses stay inside the short-term bands for 5 s, n_z
     // included: the loads follow the blades' flapping (a quasi-static
     // rotor misses the one-frame impulse's n_z, see tests/analysis.rs).
@@ -124,13 +136,14 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // aircraft departs: recorded in docs/ROTOR_MAP.md as the open part of
     // issue 6; the check must say so, not hide it. With the flap dynamics
     // on a grid of loadings, settling at the map's own tip-path plane, the
-    // lateral step stays inside for its first 2.82 s and the doublet for
-    // 1.82 s (session 10: the flap dynamics turn with the wind, 1.73 s
+    // lateral step stays inside for its first 2.90 s and the doublet for
+    // 1.82 s (session 12, 17 μ nodes; 2.82 s for the step on the 13-node
+    // grid of sessions 10–11; session 10: the flap dynamics turn with the wind, 1.73 s
     // before, when n_z left first; session 9, with the flap dynamics of the level trims only,
     // 2.21 and 1.44 s; session 6, flap-carried loads on their own
     // filters: 2.30 and 0.27 s; marched values 1.8 s; a first-order lag
     // 0.25 s).
-    for (name, inside_s) in [("lat-step", 2.7), ("pedal-doublet", 1.76)] {
+    for (name, inside_s) in [("lat-step", 2.85), ("pedal-doublet", 1.76)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
         let first = resp
             .bands

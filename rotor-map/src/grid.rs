@@ -19,15 +19,18 @@ pub struct Resolution {
 }
 
 impl Default for Resolution {
-    /// 13 × 14 × 16 × 17 = 49,504 nodes (docs/PERFORMANCE.md gives the
+    /// 17 × 14 × 16 × 17 = 64,736 nodes (docs/PERFORMANCE.md gives the
     /// build time, docs/ROTOR_MAP.md the accuracy and the other grids
     /// tried). On the sheared grid the trims lie on node lines in μz, θ0
     /// and B1s; what is left is the μ spacing along the trim line, where
     /// the stall grows between 100 and 130 kt (11 μ nodes left ∂M/∂q 21 %
-    /// off at 115 kt, 13 leave every value within 10 %).
+    /// off at 115 kt, 13 leave every value within 10 %). With the trim
+    /// line running to the top level speed, 13 μ nodes keep the trims
+    /// inside the bands to 120 kt (+3.8 % torque at 122.5 kt), 17 to
+    /// 127.5 kt (+0.5 % at worst).
     fn default() -> Self {
         Resolution {
-            mu: 13,
+            mu: 17,
             mu_z: 14,
             collective: 16,
             cyclic: 17,
@@ -365,7 +368,7 @@ mod tests {
     fn resolution_parses_and_refuses() {
         let r: Resolution = "3".parse().unwrap();
         assert_eq!(r.nodes(), 81);
-        let r: Resolution = "13, 14,16,17".parse().unwrap();
+        let r: Resolution = "17, 14,16,17".parse().unwrap();
         assert_eq!(r, Resolution::default());
         for bad in ["", "1", "3,3", "a,3,3,3", "3,3,3,65"] {
             let e = bad.parse::<Resolution>().unwrap_err().to_string();

@@ -127,12 +127,16 @@ fn issue6_a_map_from_another_config_is_refused() {
 #[test]
 fn issue6_a_damaged_flap_table_is_refused() {
     let (map, _) = tiny();
-    // The 2-node map trims only at its hover node: one column, the trim
-    // and its loadings.
+    // The 2-node map trims at its hover node and at the fastest level
+    // trim short of its μ 0.4 node: two columns, each a trim and its
+    // loadings, the last column's at the top of the table.
     let points = map.header.flap.points();
     let n = points.len();
-    assert!(n > 1 && points.iter().all(|p| p.mu == points[0].mu), "{n}");
-    assert_eq!(points.iter().filter(|p| p.loading == 0.0).count(), 1);
+    assert_eq!(points.iter().filter(|p| p.loading == 0.0).count(), 2);
+    assert!(
+        n > 2 && points[0].mu == 0.0 && points[n - 1].mu > 0.3,
+        "{n}"
+    );
     let mut twice = map.clone();
     let mut doubled = points.to_vec();
     doubled.push(points[n - 1].clone());

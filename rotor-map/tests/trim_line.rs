@@ -1,0 +1,36 @@
+//! Issue 6: the sheared grid follows the level trims to the vehicle's top
+//! speed, not only to the last μ node that trims.
+//!
+//! PSH's μ nodes trim up to 117 kt (μ 0.304); the next, at 135 kt, is past
+//! the collective stop. Before the fastest trim between them ended the
+//! line, the shear was held from 117 kt on, and the map was 10.7 % off in
+//! torque at 125 kt (`rotorlab rotor-map check --speeds 0:132.5:2.5`).
+
+use rotor_map::build::{trim_line, FASTEST_TRIM_STEP_KT};
+use rotor_map::Resolution;
+use sim_core::trim::KT_TO_FPS;
+use std::path::PathBuf;
+
+#[test]
+fn issue6_the_trim_line_reaches_the_top_level_speed() {
+    let config = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml");
+    let p = sim_core::config::load(&config).unwrap();
+    let (line, flap) = trim_line(&p, &Resolution::default(), 2);
+    let tip = p.rotor.nominal_speed * p.rotor.radius;
+    let last_mu = line.last().map(|x| x[0]).unwrap();
+    // The blade-element vehicle trims level to 132.5 kt and not at 135
+    // (`rotorlab trim --speeds 110:140:2.5`), so the search in 2.5 kt steps
+    // from 117.2 kt ends at 132.2 kt. The hub's in-plane advance ratio is
+    // the airspeed's less the shaft's tilt to the flow (7–8° there).
+    let top = (132.5 - FASTEST_TRIM_STEP_KT) * KT_TO_FPS / tip;
+    assert!(
+        last_mu > 0.98 * top,
+        "the trim line ends at μ {last_mu:.4}, short of {top:.4} (about 130 kt)"
+    );
+    // The flap dynamics are identified about the same trims.
+    let flap_top = flap.points().iter().map(|x| x.mu).fold(0.0, f64::max);
+    assert!(
+        (flap_top - last_mu).abs() < 1e-9,
+        "flap dynamics end at μ {flap_top:.4}, the trim line at {last_mu:.4}"
+    );
+}
