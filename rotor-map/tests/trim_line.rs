@@ -1,10 +1,11 @@
 //! Issue 6: the sheared grid follows the level trims to the vehicle's top
 //! speed, not only to the last μ node that trims.
 //!
-//! PSH's μ nodes trim up to 117 kt (μ 0.304); the next, at 135 kt, is past
-//! the collective stop. Before the fastest trim between them ended the
-//! line, the shear was held from 117 kt on, and the map was 10.7 % off in
-//! torque at 125 kt (`rotorlab rotor-map check --speeds 0:132.5:2.5`).
+//! On the default grid PSH's μ nodes trim up to 126 kt (μ 0.327); the
+//! next, at 140 kt, is past the collective stop. On session 11's 13-node
+//! grid they trimmed to 117 kt, the shear was held from there on, and the
+//! map was 10.7 % off in torque at 125 kt (`rotorlab rotor-map check
+//! --speeds 0:132.5:2.5`).
 
 use rotor_map::build::{trim_line, FASTEST_TRIM_STEP_KT};
 use rotor_map::Resolution;
@@ -20,8 +21,9 @@ fn issue6_the_trim_line_reaches_the_top_level_speed() {
     let last_mu = line.last().map(|x| x[0]).unwrap();
     // The blade-element vehicle trims level to 132.5 kt and not at 135
     // (`rotorlab trim --speeds 110:140:2.5`), so the search in 2.5 kt steps
-    // from 117.2 kt ends at 132.2 kt. The hub's in-plane advance ratio is
-    // the airspeed's less the shaft's tilt to the flow (7–8° there).
+    // from 126.1 kt ends past 130 kt (the line ends at μ 0.344). The hub's
+    // in-plane advance ratio is the airspeed's less the shaft's tilt to the
+    // flow (7–8° there): the 126 kt node alone would give about 0.325.
     let top = (132.5 - FASTEST_TRIM_STEP_KT) * KT_TO_FPS / tip;
     assert!(
         last_mu > 0.98 * top,
