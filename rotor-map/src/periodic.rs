@@ -24,8 +24,11 @@ use sim_core::state::{blade, StateVector, INFLOW, PER_BLADE};
 use sim_core::{Model, Stick};
 
 /// Largest scaled change over a passage (rad; rates over Ω) that counts as
-/// periodic.
-pub const TOLERANCE: f64 = 1e-10;
+/// periodic. 10⁻⁹ rather than 10⁻¹⁰ (session 13) saves about one passage in
+/// some solves, 6–11 % of a build, and leaves the shot values as close to a
+/// 300-revolution march as before (0.0057 %, `tests/periodic.rs`); 10⁻⁸
+/// saved 10 % but put a near-zero sensitivity 0.35 % off.
+pub const TOLERANCE: f64 = 1e-9;
 /// Newton iterations before giving up on a solve.
 pub const MAX_ITERATIONS: usize = 8;
 
