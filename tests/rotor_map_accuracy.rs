@@ -2,7 +2,7 @@
 //! built from, by the FAA Part 60 bands (rotorlab::commands::rotor_check),
 //! and a deliberately coarse map caught by the same checks.
 //!
-//! The default map takes three to four and a half minutes to build on two
+//! The default map takes four to five minutes to build on two
 //! cores; it is built once, in this process.
 
 use rotor_map::{file, ConfigId, Resolution};
