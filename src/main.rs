@@ -92,6 +92,10 @@ fn main() -> Result<()> {
             let r = rotorlab::commands::rotor_probe::run(&a)?;
             print!("{}", r.table(a.threshold_pct));
         }
+        Command::RotorMap(rotor_map::RotorMapCommand::Drive(a)) => {
+            let r = rotorlab::commands::rotor_drive::run(&a)?;
+            print!("{}", r.table());
+        }
         Command::RotorMap(rotor_map::RotorMapCommand::Info(a)) => {
             println!("{}", rotor_map::info(&a)?);
         }

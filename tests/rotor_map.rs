@@ -221,6 +221,36 @@ fn issue6_every_command_flies_the_map() {
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(s.contains(": 5 level trims, μ 0.000 to 0.34"), "{s}");
+    // `rotor-map drive` sets the map, marched along the blade-element
+    // lateral step, against it: one CSV row a sample, both models' columns.
+    let drive_csv = tmp("every", "drive.csv");
+    let o = rotorlab(&[
+        "rotor-map",
+        "drive",
+        m,
+        "--input",
+        "lat-step",
+        "--seconds",
+        "0.5",
+        "--csv",
+        drive_csv.to_str().unwrap(),
+    ]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        s.contains("roll acceleration") && s.contains("deg/s²"),
+        "{s}"
+    );
+    let text = std::fs::read_to_string(&drive_csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header
+        .contains("roll_acceleration_blade_element_deg_per_s2,roll_acceleration_map_deg_per_s2"));
+    // 0.5 s at 24 steps a revolution of 21.67 rad/s: 41 steps, 42 samples.
+    assert_eq!(lines.count(), 42);
+    let o = rotorlab(&["rotor-map", "drive", m, "--seconds", "0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--seconds must be"), "{}", stderr(&o));
     // A map has no blade states for a 10-DOF model, and says so.
     let o = rotorlab(&["linearize", "--dof", "10", "--out", o_, "--rotor", "map", m]);
     assert_eq!(o.status.code(), Some(1));

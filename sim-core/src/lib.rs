@@ -26,6 +26,7 @@ pub mod airframe;
 pub mod atmosphere;
 pub mod config;
 pub mod controls;
+pub mod drive;
 pub mod dynamics;
 pub mod error;
 pub mod fastmath;

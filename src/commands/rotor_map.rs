@@ -22,6 +22,10 @@ pub enum RotorMapCommand {
     /// a blade-element trim, every tabulated value, interpolated and
     /// solved.
     Probe(crate::commands::rotor_probe::ProbeArgs),
+    /// Drive the map's rotor along the blade-element model's own response
+    /// and compare the body accelerations both give at the same states:
+    /// the rotor model's error before the body's dynamics amplify it.
+    Drive(crate::commands::rotor_drive::DriveArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]
