@@ -246,6 +246,7 @@ fn issue6_every_command_flies_the_map() {
     let header = lines.next().unwrap();
     assert!(header
         .contains("roll_acceleration_blade_element_deg_per_s2,roll_acceleration_map_deg_per_s2"));
+    assert!(header.ends_with("induced_inflow_blade_element_ratio,induced_inflow_map_ratio"));
     // 0.5 s at 24 steps a revolution of 21.67 rad/s: 41 steps, 42 samples.
     assert_eq!(lines.count(), 42);
     let o = rotorlab(&["rotor-map", "drive", m, "--seconds", "0"]);

@@ -46,7 +46,12 @@ pub struct DriveArgs {
 
 /// The quantities compared: name, unit, and how to read them from the
 /// outputs (angles and angular accelerations in degrees).
-const QUANTITIES: [(&str, &str); 8] = [
+/// Then some of the loads behind them: the hub's yaw moment (body axes,
+/// about the hub, as each model reports it; `Outputs::hub_moment`), the
+/// fuselage's yaw moment and the tail rotor's thrust, and the induced
+/// inflow (the airframe sees the main rotor's wake, so a difference there
+/// is the rotor's too).
+const QUANTITIES: [(&str, &str); N_QUANTITIES] = [
     ("roll acceleration", "deg/s²"),
     ("pitch acceleration", "deg/s²"),
     ("yaw acceleration", "deg/s²"),
@@ -55,9 +60,14 @@ const QUANTITIES: [(&str, &str); 8] = [
     ("w acceleration", "ft/s²"),
     ("tip-path plane a1s", "deg"),
     ("tip-path plane b1s", "deg"),
+    ("hub yaw moment", "ft·lb"),
+    ("fuselage yaw moment", "ft·lb"),
+    ("tail rotor thrust", "lb"),
+    ("induced inflow", "ratio"),
 ];
+const N_QUANTITIES: usize = 12;
 
-fn values(o: &Outputs) -> [f64; 8] {
+fn values(o: &Outputs) -> [f64; N_QUANTITIES] {
     let d = f64::to_degrees;
     let (w, v) = (o.body_ang_accel, o.body_accel);
     [
@@ -69,6 +79,10 @@ fn values(o: &Outputs) -> [f64; 8] {
         v.z,
         d(o.tpp[1]),
         d(o.tpp[2]),
+        o.hub_moment.z,
+        o.fuselage.moment.z,
+        o.tail_rotor.thrust,
+        o.lambda_induced,
     ]
 }
 
@@ -204,7 +218,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
     } else {
         FlapSource::Own
     };
-    let driven: Vec<[f64; 8]> = drive(&map, &samples, flap)
+    let driven: Vec<[f64; N_QUANTITIES]> = drive(&map, &samples, flap)
         .context("driving the map")?
         .iter()
         .map(values)
@@ -212,7 +226,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
 
     let per_rev = (std::f64::consts::TAU / (be.rotor.nominal_speed * dt)).round() as usize;
     let time: Vec<f64> = samples.iter().map(|s| s.state.time).collect();
-    let column = |rows: &[[f64; 8]], j: usize| {
+    let column = |rows: &[[f64; N_QUANTITIES]], j: usize| {
         running_mean(&rows.iter().map(|r| r[j]).collect::<Vec<_>>(), per_rev)
     };
     let mut means = Vec::new();
@@ -245,7 +259,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         let mut s = String::from("time_s");
         for (q, unit) in QUANTITIES {
             let name = q.replace([' ', '-'], "_");
-            let unit = unit.replace("/s²", "_per_s2");
+            let unit = unit.replace("/s²", "_per_s2").replace('·', "_");
             let _ = write!(s, ",{name}_blade_element_{unit},{name}_map_{unit}");
         }
         s.push('\n');
