@@ -79,13 +79,9 @@ fn eigs(a: &DMatrix<f64>) -> Vec<[f64; 2]> {
     e
 }
 
-/// Trim at `speed` and linearise: shared by `linearize`, `response`, `freq`.
-pub fn trim_and_linearize(
-    p: &Params,
-    speed: f64,
-    altitude: f64,
-    azimuths: usize,
-) -> Result<(TrimResult, LinearModel)> {
+/// A converged level-flight trim at `speed` (kt), or why there is none:
+/// shared by every command that starts from one.
+pub fn level_trim(p: &Params, speed: f64, altitude: f64) -> Result<TrimResult> {
     if !(speed.is_finite() && (0.0..=250.0).contains(&speed)) {
         bail!("--speed must be between 0 and 250 kt, got {speed}");
     }
@@ -103,6 +99,17 @@ pub fn trim_and_linearize(
                 .unwrap_or_else(|| format!("no trim at {speed} kt"))
         );
     }
+    Ok(t)
+}
+
+/// Trim at `speed` and linearise: shared by `linearize`, `response`, `freq`.
+pub fn trim_and_linearize(
+    p: &Params,
+    speed: f64,
+    altitude: f64,
+    azimuths: usize,
+) -> Result<(TrimResult, LinearModel)> {
+    let t = level_trim(p, speed, altitude)?;
     let lm = linearize(p, &t, azimuths).context("linearisation")?;
     Ok((t, lm))
 }

@@ -5,13 +5,14 @@
 //! error of the rotor model alone, before the body's dynamics amplify it
 //! (docs/ROTOR_MAP.md, *Accuracy*, "Session 14: driven").
 
+use crate::commands::linearize::level_trim;
 use crate::commands::response::{shape_for, InputKind, ResponseArgs};
 use crate::commands::rotor::{vehicle, RotorArgs};
 use crate::plot::{panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use sim_core::drive::{drive, FlapSource, Sample};
-use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions};
+use sim_core::trim::trimmed_model;
 use sim_core::Outputs;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -163,20 +164,8 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         },
     )?;
     eprintln!("trimming the blade-element model at {} kt", a.speed);
-    let t = trim(
-        &be,
-        &TrimCondition::level(a.speed, be.initial.altitude),
-        None,
-        &TrimOptions::default(),
-    )
-    .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
-    if !t.converged {
-        bail!(
-            "no blade-element trim at {} kt: {}",
-            a.speed,
-            t.message.clone().unwrap_or_default()
-        );
-    }
+    let t = level_trim(&be, a.speed, be.initial.altitude)
+        .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
     let mut m = trimmed_model(&be, &t);
     map.trim = t.stick;
     let dt = m.dt();
