@@ -96,6 +96,10 @@ fn main() -> Result<()> {
             let r = rotorlab::commands::rotor_drive::run(&a)?;
             print!("{}", r.table());
         }
+        Command::RotorMap(rotor_map::RotorMapCommand::Instant(a)) => {
+            let r = rotorlab::commands::rotor_instant::run(&a)?;
+            print!("{}", r.table());
+        }
         Command::RotorMap(rotor_map::RotorMapCommand::Info(a)) => {
             println!("{}", rotor_map::info(&a)?);
         }

@@ -304,3 +304,39 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         .fold(0.0, f64::max);
     assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
 }
+
+#[test]
+fn issue6_instant_sets_each_answer_at_once_beside_settled() {
+    let map = coarse_map("instant", "3");
+    let json = tmp("instant", "instant.json");
+    let o = rotorlab(&[
+        "rotor-map",
+        "instant",
+        map.to_str().unwrap(),
+        "--speed",
+        "60",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("lateral stick (per in)"), "{s}");
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let rows = r["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 10);
+    // Both models settle at a real roll power for the lateral stick.
+    let settled = |who: &str| rows[0][who][3].as_f64().unwrap();
+    for who in ["blade_element_settled", "map_settled"] {
+        assert!(settled(who) > 0.5, "{who}: {}", settled(who));
+    }
+    // A bad speed is refused, not panicked on.
+    let o = rotorlab(&[
+        "rotor-map",
+        "instant",
+        map.to_str().unwrap(),
+        "--speed",
+        "300",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--speed"), "{}", stderr(&o));
+}

@@ -34,6 +34,7 @@ pub mod flap_dynamics;
 pub mod fuselage;
 pub mod inflow;
 pub mod inputs;
+pub mod instant;
 pub mod interference;
 pub mod linear;
 pub mod load_modes;

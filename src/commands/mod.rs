@@ -7,6 +7,7 @@ pub mod response;
 pub mod rotor;
 pub mod rotor_check;
 pub mod rotor_drive;
+pub mod rotor_instant;
 pub mod rotor_map;
 pub mod rotor_probe;
 pub mod sim;

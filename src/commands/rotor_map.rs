@@ -26,6 +26,10 @@ pub enum RotorMapCommand {
     /// and compare the body accelerations both give at the same states:
     /// the rotor model's error before the body's dynamics amplify it.
     Drive(crate::commands::rotor_drive::DriveArgs),
+    /// How much of each input's answer the body feels at once (rotor
+    /// states held) against settled, the map beside the blade-element
+    /// rotor.
+    Instant(crate::commands::rotor_instant::InstantArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]
