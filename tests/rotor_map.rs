@@ -303,6 +303,22 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         .filter_map(|l| l.split_whitespace().nth(3)?.parse::<f64>().ok())
         .fold(0.0, f64::max);
     assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
+    // Past the collective stop (135 kt) there is no level trim to probe
+    // about: refused with the trim's reason, not probed at a guess.
+    let o = rotorlab(&[
+        "rotor-map",
+        "probe",
+        map.to_str().unwrap(),
+        "--speed",
+        "160",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("trim at 160 kt"), "{}", stderr(&o));
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
 }
 
 #[test]

@@ -85,6 +85,15 @@ pub struct Outputs {
     pub blade_azimuth: [f64; MAX_BLADES],
 }
 
+impl Outputs {
+    /// The body accelerations u̇, v̇, ẇ (ft/s²), ṗ, q̇, ṙ (rad/s²), body
+    /// axes, in the order the trim and the analyses use.
+    pub fn accelerations(&self) -> [f64; 6] {
+        let (v, w) = (self.body_accel, self.body_ang_accel);
+        [v.x, v.y, v.z, w.x, w.y, w.z]
+    }
+}
+
 #[derive(Clone, Copy, Default)]
 struct BladeEval {
     k_beta: [f64; NC],

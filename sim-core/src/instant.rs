@@ -13,7 +13,7 @@
 //! "Session 15: at once").
 
 use crate::controls::Stick;
-use crate::dynamics::{BodyMode, Outputs};
+use crate::dynamics::BodyMode;
 use crate::model::Model;
 use crate::state::{RATE, VEL};
 
@@ -97,11 +97,6 @@ impl Input {
 /// Body accelerations u̇, v̇, ẇ (ft/s²), ṗ, q̇, ṙ (rad/s²), body axes.
 pub type Accelerations = [f64; 6];
 
-fn accelerations(o: &Outputs) -> Accelerations {
-    let (v, w) = (o.body_accel, o.body_ang_accel);
-    [v.x, v.y, v.z, w.x, w.y, w.z]
-}
-
 /// The answer to one input: at once, and settled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Answer {
@@ -134,7 +129,7 @@ pub fn answer(model: &Model, input: Input, revs: usize) -> Result<Answer, Instan
         let moved = |d: f64| {
             let mut m = orbit.clone();
             let u = input.apply(&mut m, d);
-            accelerations(&m.outputs(&u))
+            m.outputs(&u).accelerations()
         };
         let (up, down) = (moved(h), moved(-h));
         for k in 0..6 {
@@ -151,7 +146,7 @@ pub fn answer(model: &Model, input: Input, revs: usize) -> Result<Answer, Instan
         let mut mean = [0.0; 6];
         for n in 0..(revs + 1) * spr {
             if n >= revs * spr {
-                let a = accelerations(&m.outputs(&u));
+                let a = m.outputs(&u).accelerations();
                 for k in 0..6 {
                     mean[k] += a[k] / spr as f64;
                 }

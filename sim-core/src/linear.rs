@@ -60,7 +60,7 @@ pub enum LinearError {
     Blades(usize),
     #[error("the eliminated block is singular: those states cannot be treated as quasi-static")]
     SingularEliminated,
-    #[error("reduced model must be 0 (none), 6, 10, 11 or 15 degrees of freedom, not {0}")]
+    #[error("reduced model must be 0 (none), 6, 10, 11, 12 or 15 degrees of freedom, not {0}")]
     Dof(usize),
     #[error("the rotor, held about the point, diverged before it settled")]
     Diverged,
@@ -384,8 +384,12 @@ pub fn linearize(
 }
 
 /// States kept and eliminated for an n-DOF reduction (the thesis's
-/// `qsreduce.exc`): 6 body; 10 + flapping; 11 + inflow; 15 + lag. Heading
-/// and altitude are always dropped (they do not feed back).
+/// `qsreduce.exc`): 6 body; 10 + flapping; 11 + inflow; 15 + lag. And 12:
+/// the body with the flapping and lag that react on the hub (β0, β1c,
+/// β1s, ζ0, ζ1c, ζ1s; the differential modes of the 4-blade rotor and the
+/// inflow quasi-static), the smallest model with the lag as a load path
+/// (docs/ROTOR_MAP.md, *Accuracy*, session 16). Heading and altitude are
+/// always dropped (they do not feed back).
 pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
     let mut keep: Vec<usize> = BODY8.to_vec();
     let mut elim: Vec<usize> = FLAP
@@ -404,6 +408,11 @@ pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
         11 => {
             take(&FLAP, &mut keep);
             take(&[INFLOW_IX], &mut keep);
+        }
+        12 => {
+            let reacting = |ix: &[usize; 8]| [ix[0], ix[1], ix[2], ix[4], ix[5], ix[6]];
+            take(&reacting(&FLAP), &mut keep);
+            take(&reacting(&LAG), &mut keep);
         }
         15 => {
             take(&FLAP, &mut keep);

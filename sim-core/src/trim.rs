@@ -207,15 +207,7 @@ pub fn average_accelerations(m: &mut Model, revs: usize) -> Option<[f64; 6]> {
     let mut acc = [0.0; 6];
     for _ in 0..n {
         m.step(&u).ok()?;
-        let o = m.outputs(&u);
-        let a = [
-            o.body_accel.x,
-            o.body_accel.y,
-            o.body_accel.z,
-            o.body_ang_accel.x,
-            o.body_ang_accel.y,
-            o.body_ang_accel.z,
-        ];
+        let a = m.outputs(&u).accelerations();
         for k in 0..6 {
             acc[k] += a[k] / n as f64;
         }

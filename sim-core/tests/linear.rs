@@ -117,3 +117,62 @@ fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
         .filter(|m| m.imag > 0.0 && m.name != "phugoid")
         .all(|m| m.real < 0.0));
 }
+
+/// Issue 6, session 16: where the lag matters. Made quasi-static, it
+/// hardly changes the flap modes with the body held; but in the body-free
+/// 10-DOF model it moves the roll–flap mode by 4 % and lets a cyclic step
+/// reach the roll acceleration at once. Kept as a load path, with only the
+/// differential modes and the inflow quasi-static (12-DOF), both are the
+/// full model's (docs/ROTOR_MAP.md, *Accuracy*, session 16).
+#[test]
+fn issue6_the_lag_reaches_the_body_as_a_load_path() {
+    let p = psh();
+    let t = trim_level(&p, 115.0);
+    let lm = linearize(&p, &t, 24).unwrap();
+    let roll_flap = |dof: usize| {
+        let (a, b, _) = lm.reduced(dof).unwrap();
+        let ev = sim_core::linear::eigen(&a);
+        let (z, _) = ev
+            .iter()
+            .find(|(z, _)| z.re < -3.0 && (4.0..7.0).contains(&z.im))
+            .unwrap_or_else(|| panic!("{dof}-DOF: no roll–flap mode"));
+        // Lateral stick (input 1) → ṗ (state 3), rad/s² per inch.
+        (*z, b[(3, 1)])
+    };
+    // Body held: the flap modes with the lag quasi-static are within 3 %
+    // of those with it free.
+    let (flap, lag, rest) = (
+        [10, 11, 12, 18, 19, 20],
+        [14, 15, 16, 22, 23, 24],
+        [13, 21, 17, 25, 26],
+    );
+    let held = |keep: &[usize], elim: &[usize]| {
+        let (a, _) = qs_reduce(&lm.a, &lm.b, keep, elim).unwrap();
+        eigen(&a).into_iter().map(|(z, _)| z).collect::<Vec<_>>()
+    };
+    let qs_lag = held(&flap, &[&lag[..], &rest[..]].concat());
+    let free_lag = held(&[&flap[..], &lag[..]].concat(), &rest);
+    for z in &qs_lag {
+        let near = free_lag
+            .iter()
+            .map(|w| (w - z).norm() / z.norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near < 0.03,
+            "held flap mode {z:.3}: {near:.3} from any with the lag free"
+        );
+    }
+    let (full, direct_full) = roll_flap(0);
+    let (kept, direct_kept) = roll_flap(12);
+    let (qs, direct_qs) = roll_flap(10);
+    eprintln!("roll–flap: full {full:.3}, 12-DOF {kept:.3}, 10-DOF {qs:.3}");
+    eprintln!("lateral stick → ṗ at once: {direct_full:.4}, {direct_kept:.4}, {direct_qs:.4}");
+    let off = |z: nalgebra::Complex<f64>| (z - full).norm() / full.norm();
+    assert!(off(kept) < 0.01, "12-DOF roll–flap {kept} against {full}");
+    assert!(off(qs) > 0.03, "10-DOF roll–flap {qs} against {full}");
+    assert!(direct_full.abs() < 0.02 && direct_kept.abs() < 0.02);
+    assert!(
+        direct_qs > 0.1,
+        "10-DOF lateral stick → ṗ at once {direct_qs}"
+    );
+}

@@ -22,7 +22,7 @@ pub struct LinearizeArgs {
     pub speed: f64,
     #[arg(long)]
     pub altitude_ft: Option<f64>,
-    /// Degrees of freedom of the reduced model: 6, 10, 11 or 15.
+    /// Degrees of freedom of the reduced model: 6, 10, 11, 12 or 15.
     #[arg(long, default_value_t = 6)]
     pub dof: usize,
     /// Azimuth positions over one revolution to average.

@@ -90,7 +90,7 @@ pub struct ResponseArgs {
     /// Run length (s); default the thesis's for each test.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Reduced linear model to compare against: 6, 10, 11 or 15 DOF.
+    /// Reduced linear model to compare against: 6, 10, 11, 12 or 15 DOF.
     #[arg(long, default_value_t = 6)]
     pub dof: usize,
     /// Output directory (created).

@@ -3,11 +3,12 @@
 //! have there and set every tabulated value beside the map's interpolated
 //! one. Shows where the interpolation, not the nodes, is wrong.
 
+use crate::commands::linearize::level_trim;
 use crate::commands::rotor::{vehicle, RotorArgs};
 use anyhow::{Context, Result};
 use rotor_map::layout::{names, K, NQ, SENS};
 use serde::Serialize;
-use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions};
+use sim_core::trim::trimmed_model;
 use sim_core::Stick;
 use std::path::PathBuf;
 
@@ -57,8 +58,9 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         std::fs::read(&a.config).with_context(|| format!("cannot read {}", a.config.display()))?;
     let map = rotor_map::file::read(&a.map)?;
     map.check_config(&a.config, &rotor_map::file::sha256_hex(&text))?;
-    let cond = TrimCondition::level(a.speed, be.initial.altitude);
-    let t = trim(&be, &cond, None, &TrimOptions::default())
+    // A probe about a trim that did not converge would compare the map at
+    // a point no flight reaches: refused, with the trim's reason.
+    let t = level_trim(&be, a.speed, be.initial.altitude)
         .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
     let m = trimmed_model(&be, &t);
     let q = sim_core::surrogate::hub_query(m.params(), m.state(), &Stick::default());

@@ -134,7 +134,7 @@ pub fn initial_model(
     speed_kt: Option<f64>,
     untrimmed: bool,
 ) -> Result<(Model, Option<sim_core::trim::TrimResult>)> {
-    use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, KT_TO_FPS};
+    use sim_core::trim::{trimmed_model, KT_TO_FPS};
     let kt = match speed_kt {
         Some(kt) if !(kt.is_finite() && (0.0..=250.0).contains(&kt)) => {
             bail!("--speed must be between 0 and 250 kt, got {kt}")
@@ -147,16 +147,8 @@ pub fn initial_model(
         p.initial.airspeed = kt * KT_TO_FPS;
         return Ok((Model::new(p), None));
     }
-    let cond = TrimCondition::level(kt, p.initial.altitude);
-    let t = trim(&p, &cond, None, &TrimOptions::default())?;
-    if !t.converged {
-        bail!(
-            "{}; start from the untrimmed guess with --untrimmed",
-            t.message
-                .clone()
-                .unwrap_or_else(|| "trim did not converge".into())
-        );
-    }
+    let t = crate::commands::linearize::level_trim(&p, kt, p.initial.altitude)
+        .map_err(|e| anyhow::anyhow!("{e:#}; start from the untrimmed guess with --untrimmed"))?;
     Ok((trimmed_model(&p, &t), Some(t)))
 }
 
