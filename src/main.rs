@@ -160,6 +160,12 @@ fn main() -> Result<()> {
                 out.azimuths_averaged,
                 t0.elapsed().as_secs_f64() * 1e3
             );
+            let width = out
+                .modes
+                .iter()
+                .map(|m| m.name.chars().count())
+                .max()
+                .unwrap_or(0);
             for m in &out.modes {
                 let when = match (m.period_s, m.time_to_half_s, m.time_to_double_s) {
                     (Some(p), _, _) => format!("period {p:.2} s"),
@@ -168,7 +174,7 @@ fn main() -> Result<()> {
                     _ => String::new(),
                 };
                 eprintln!(
-                    "  {:22} {:+8.4} {:+8.4}i  ω {:.3} rad/s  ζ {:+.3}  {when}",
+                    "  {:width$} {:+8.4} {:+8.4}i  ω {:.3} rad/s  ζ {:+.3}  {when}",
                     m.name, m.real, m.imag, m.frequency_rad_s, m.damping_ratio
                 );
             }

@@ -8,7 +8,7 @@
 //! states (its load modes, flap state and inflow) are marched by its own
 //! equations along that trajectory. The body accelerations it gives at
 //! each sample, set against the reference's at the same state, are the
-//! error of the rotor model alone (docs/ROTOR_MAP.md, *Accuracy*, "Session 14: driven").
+//! error of the rotor model alone (docs/ROTOR_MAP_LOG.md, "Session 14: driven").
 
 use crate::controls::Stick;
 use crate::dynamics::{evaluate, BodyMode, Outputs};

@@ -9,8 +9,8 @@
 //! inputs (a step, a doublet). This compares, for one input, the body
 //! accelerations the model gives at once (every rotor state held) with
 //! those it settles at (body held, rotor run to its periodic answer),
-//! both averaged over a revolution (docs/ROTOR_MAP.md, *Accuracy*,
-//! "Session 15: at once").
+//! both averaged over a revolution (docs/ROTOR_MAP_LOG.md, "Session 15:
+//! at once").
 
 use crate::controls::Stick;
 use crate::dynamics::BodyMode;

@@ -388,7 +388,7 @@ pub fn linearize(
 /// the body with the flapping and lag that react on the hub (β0, β1c,
 /// β1s, ζ0, ζ1c, ζ1s; the differential modes of the 4-blade rotor and the
 /// inflow quasi-static), the smallest model with the lag as a load path
-/// (docs/ROTOR_MAP.md, *Accuracy*, session 16). Heading and altitude are
+/// (docs/ROTOR_MAP_LOG.md, session 16). Heading and altitude are
 /// always dropped (they do not feed back).
 pub fn reduction(dof: usize) -> Result<(Vec<usize>, Vec<usize>), LinearError> {
     let mut keep: Vec<usize> = BODY8.to_vec();
@@ -499,6 +499,75 @@ pub fn eigen(a: &DMatrix<f64>) -> Vec<(Complex<f64>, Vec<Complex<f64>>)> {
         out.push((lam, v.iter().map(|c| c * rot).collect()));
     }
     out
+}
+
+/// The rotor coordinate a state name belongs to, for naming modes:
+/// flapping and lag by multiblade component, and the inflow.
+fn rotor_group(name: &str) -> Option<&'static str> {
+    let base = name.split('_').next()?;
+    Some(match base {
+        "beta0" => "coning",
+        "beta1c" | "beta1s" => "cyclic flap",
+        "betad" => "differential flap",
+        "zeta0" => "collective lag",
+        "zeta1c" | "zeta1s" => "cyclic lag",
+        "zetad" => "differential lag",
+        "lambda0" => "inflow",
+        _ => return None,
+    })
+}
+
+/// Name the modes of a model whose first 8 states are the body (u v w p q
+/// r φ θ) and whose others are named by `names` (as [`LinearModel::reduced`]
+/// gives them). A mode whose rotor coordinates outweigh the body's (angles
+/// and rates over |λ|, velocities over the speed) is named after the rotor
+/// coordinate that leads it, a cyclic one regressing or advancing by its
+/// frequency against the rotor speed `omega` (rad/s); a body mode with a
+/// rotor coordinate at least half its weight says so ("with …"). Why: the
+/// body-mode rules alone call the advancing flap mode a Dutch roll.
+pub fn modes_with_rotor(a: &DMatrix<f64>, speed: f64, names: &[&str], omega: f64) -> Vec<Mode> {
+    let vref = speed.max(30.0);
+    let mut list = modes(a, speed);
+    for m in list.iter_mut() {
+        let lm = m.frequency_rad_s.max(1e-6);
+        let c = |i: usize| {
+            let [re, im] = m.eigenvector[i];
+            re.hypot(im)
+        };
+        let body = (0..3).map(|i| c(i) / vref).sum::<f64>()
+            + (3..6).map(|i| c(i) / lm).sum::<f64>()
+            + c(6)
+            + c(7);
+        let mut groups: Vec<(&str, f64)> = Vec::new();
+        for (i, n) in names.iter().enumerate().skip(8) {
+            let Some(g) = rotor_group(n) else { continue };
+            let w = if n.contains("_dot_") { c(i) / lm } else { c(i) };
+            match groups.iter_mut().find(|(k, _)| *k == g) {
+                Some(e) => e.1 += w,
+                None => groups.push((g, w)),
+            }
+        }
+        let Some(&(g, w)) = groups.iter().max_by(|x, y| x.1.total_cmp(&y.1)) else {
+            continue;
+        };
+        let rotor_name = |g: &str| match g {
+            "cyclic flap" | "cyclic lag" => {
+                let side = if m.frequency_rad_s < omega {
+                    "regressing"
+                } else {
+                    "advancing"
+                };
+                format!("{side} {}", g.trim_start_matches("cyclic "))
+            }
+            _ => g.to_string(),
+        };
+        if w > body {
+            m.name = rotor_name(g);
+        } else if w > 0.5 * body {
+            m.name = format!("{} (with {})", m.name, rotor_name(g));
+        }
+    }
+    list
 }
 
 /// Name the modes of an 8-state (u v w p q r φ θ) model from its

@@ -123,7 +123,7 @@ fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
 /// 10-DOF model it moves the roll–flap mode by 4 % and lets a cyclic step
 /// reach the roll acceleration at once. Kept as a load path, with only the
 /// differential modes and the inflow quasi-static (12-DOF), both are the
-/// full model's (docs/ROTOR_MAP.md, *Accuracy*, session 16).
+/// full model's (docs/ROTOR_MAP_LOG.md, session 16).
 #[test]
 fn issue6_the_lag_reaches_the_body_as_a_load_path() {
     let p = psh();
@@ -175,4 +175,37 @@ fn issue6_the_lag_reaches_the_body_as_a_load_path() {
         direct_qs > 0.1,
         "10-DOF lateral stick → ṗ at once {direct_qs}"
     );
+}
+
+/// Modes of a model with rotor states are named after the rotor
+/// coordinate that leads them; the body modes keep their names.
+#[test]
+fn rotor_modes_are_named_after_the_rotor() {
+    let p = psh();
+    let t = trim_level(&p, 115.0);
+    let lm = linearize(&p, &t, 24).unwrap();
+    let (a, _, names) = lm.reduced(15).unwrap();
+    let ms = modes_with_rotor(&a, 115.0 * KT_TO_FPS, &names, p.rotor.nominal_speed);
+    let named = |name: &str, w: std::ops::Range<f64>| {
+        ms.iter()
+            .any(|m| m.name == name && m.imag > 0.0 && w.contains(&m.frequency_rad_s))
+    };
+    for m in &ms {
+        eprintln!("{:30} {:+.3} {:+.3}i", m.name, m.real, m.imag);
+    }
+    assert!(named("phugoid", 0.2..0.5));
+    assert!(named("Dutch roll", 2.0..2.6));
+    assert!(named("collective lag", 6.5..8.0));
+    assert!(named("regressing lag", 13.0..15.0));
+    assert!(named("advancing lag", 32.0..35.0));
+    assert!(named("coning", 20.0..24.0));
+    assert!(named("advancing flap", 40.0..46.0));
+    assert!(ms.iter().any(|m| m.name == "inflow" && m.real < -30.0));
+    // No rotor mode is left with a body mode's name.
+    assert!(ms.iter().filter(|m| m.frequency_rad_s > 10.0).all(|m| ![
+        "Dutch roll",
+        "pitch short period",
+        "roll subsidence"
+    ]
+    .contains(&m.name.as_str())));
 }

@@ -5,7 +5,7 @@ use anyhow::{bail, Context, Result};
 use nalgebra::DMatrix;
 use serde::Serialize;
 use sim_core::linear::{
-    characteristic_polynomial, linearize, modes, LinearModel, Mode, FULL_STATES, INPUTS,
+    characteristic_polynomial, linearize, modes_with_rotor, LinearModel, Mode, FULL_STATES, INPUTS,
 };
 use sim_core::trim::{trim, TrimCondition, TrimOptions, TrimResult, KT_TO_FPS};
 use sim_core::Params;
@@ -123,7 +123,7 @@ pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
     let ms = if a.dof == 0 {
         vec![]
     } else {
-        modes(&ar, speed_fps)
+        modes_with_rotor(&ar, speed_fps, &names, p.rotor.nominal_speed)
     };
     let inputs: Vec<String> = INPUTS.iter().map(|s| s.to_string()).collect();
     let out = LinearOut {

@@ -3,7 +3,7 @@
 //! follows the blade-element run; the map marches only its rotor states.
 //! The two models' body accelerations at the same states are then the
 //! error of the rotor model alone, before the body's dynamics amplify it
-//! (docs/ROTOR_MAP.md, *Accuracy*, "Session 14: driven").
+//! (docs/ROTOR_MAP_LOG.md, "Session 14: driven").
 
 use crate::commands::linearize::level_trim;
 use crate::commands::response::{shape_for, InputKind, ResponseArgs};
