@@ -305,15 +305,21 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
     assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
     // Past the collective stop (135 kt) there is no level trim to probe
     // about: refused with the trim's reason, not probed at a guess.
+    refuses_speed("probe", &map, "160", "trim at 160 kt");
+}
+
+/// `rotor-map COMMAND MAP --speed SPEED` exits with code 1, says `why`,
+/// and prints no table.
+fn refuses_speed(command: &str, map: &Path, speed: &str, why: &str) {
     let o = rotorlab(&[
         "rotor-map",
-        "probe",
+        command,
         map.to_str().unwrap(),
         "--speed",
-        "160",
+        speed,
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("trim at 160 kt"), "{}", stderr(&o));
+    assert!(stderr(&o).contains(why), "{}", stderr(&o));
     assert!(
         o.stdout.is_empty(),
         "{}",
@@ -346,13 +352,5 @@ fn issue6_instant_sets_each_answer_at_once_beside_settled() {
         assert!(settled(who) > 0.5, "{who}: {}", settled(who));
     }
     // A bad speed is refused, not panicked on.
-    let o = rotorlab(&[
-        "rotor-map",
-        "instant",
-        map.to_str().unwrap(),
-        "--speed",
-        "300",
-    ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--speed"), "{}", stderr(&o));
+    refuses_speed("instant", &map, "300", "--speed");
 }

@@ -85,9 +85,7 @@ fn mbc_mapping_round_trips_and_matches_the_state_derivative() {
 #[test]
 fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
     // Thesis Figure 15 and Prouty: one unstable complex pair, the phugoid.
-    let p = psh();
-    let t = trim_level(&p, 115.0);
-    let lm = linearize(&p, &t, 24).unwrap();
+    let (_, lm) = psh_linear_at_115();
     let (a, _, names) = lm.reduced(6).unwrap();
     assert_eq!(
         names,
@@ -126,9 +124,7 @@ fn psh_at_115_kt_has_the_thesis_unstable_phugoid() {
 /// full model's (docs/ROTOR_MAP_LOG.md, session 16).
 #[test]
 fn issue6_the_lag_reaches_the_body_as_a_load_path() {
-    let p = psh();
-    let t = trim_level(&p, 115.0);
-    let lm = linearize(&p, &t, 24).unwrap();
+    let (_, lm) = psh_linear_at_115();
     let roll_flap = |dof: usize| {
         let (a, b, _) = lm.reduced(dof).unwrap();
         let ev = sim_core::linear::eigen(&a);
@@ -181,9 +177,7 @@ fn issue6_the_lag_reaches_the_body_as_a_load_path() {
 /// coordinate that leads them; the body modes keep their names.
 #[test]
 fn rotor_modes_are_named_after_the_rotor() {
-    let p = psh();
-    let t = trim_level(&p, 115.0);
-    let lm = linearize(&p, &t, 24).unwrap();
+    let (p, lm) = psh_linear_at_115();
     let (a, _, names) = lm.reduced(15).unwrap();
     let ms = modes_with_rotor(&a, 115.0 * KT_TO_FPS, &names, p.rotor.nominal_speed);
     let named = |name: &str, w: std::ops::Range<f64>| {
@@ -208,4 +202,12 @@ fn rotor_modes_are_named_after_the_rotor() {
         "roll subsidence"
     ]
     .contains(&m.name.as_str())));
+}
+
+/// PSH and its 24-azimuth linear model about the 115 kt level trim.
+fn psh_linear_at_115() -> (sim_core::Params, LinearModel) {
+    let p = psh();
+    let t = trim_level(&p, 115.0);
+    let lm = linearize(&p, &t, 24).unwrap();
+    (p, lm)
 }
