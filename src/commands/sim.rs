@@ -142,6 +142,10 @@ pub fn initial_model(
         Some(kt) => kt,
         None => p.initial.airspeed / KT_TO_FPS,
     };
+    if !untrimmed && !(0.0..=250.0).contains(&kt) {
+        // Only reached from the config (the flag is checked above).
+        bail!("the config's initial.airspeed is {kt:.1} kt; a trim needs 0–250 kt (or fly --untrimmed)");
+    }
     if untrimmed {
         let mut p = p;
         p.initial.airspeed = kt * KT_TO_FPS;
