@@ -117,6 +117,9 @@ fn main() -> Result<()> {
                     p.display()
                 ))
             );
+            if let Some(w) = &s.off_table_warning {
+                eprintln!("warning: {w}");
+            }
         }
         Command::Trim(a) => {
             let sweep = trim::run(&a, |p| {
@@ -141,6 +144,9 @@ fn main() -> Result<()> {
                     p.stick_pct.ped,
                     p.main_rotor_power_hp
                 );
+                if let Some(w) = &p.off_table {
+                    eprintln!("         warning: beyond the rotor map's table ({w}): it holds its edge values there");
+                }
             })?;
             let ok = sweep.points.iter().filter(|p| p.converged).count();
             eprintln!(
@@ -189,6 +195,9 @@ fn main() -> Result<()> {
                 r.time.last().copied().unwrap_or(0.0),
                 a.out.display()
             );
+            if let Some(w) = &r.off_table_warning {
+                eprintln!("warning: {w}");
+            }
         }
         Command::Freq(a) => {
             let r = freq::run(&a)?;
@@ -251,6 +260,9 @@ fn main() -> Result<()> {
                 h.rejected_inputs,
                 h.clamped_inputs
             );
+            if let Some(w) = &s.off_table_warning {
+                eprintln!("serve: warning: {w}");
+            }
         }
         Command::Bridge(a) => {
             let s = visual_bridge::run(&a)?;

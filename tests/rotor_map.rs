@@ -354,3 +354,99 @@ fn issue6_instant_sets_each_answer_at_once_beside_settled() {
     // A bad speed is refused, not panicked on.
     refuses_speed("instant", &map, "300", "--speed");
 }
+
+#[test]
+fn issue6_a_flight_beyond_the_table_is_named() {
+    // The map clamps at its edges; a run that goes there says so, naming
+    // the axes, and one that stays inside says nothing.
+    let map = coarse_map("beyond", "5");
+    let m = map.to_str().unwrap();
+    let sim = |extra: &[&str]| {
+        let mut a = vec!["sim", "--duration", "0.5", "--rotor", "map", m];
+        a.extend(extra);
+        let o = rotorlab(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        stderr(&o)
+    };
+    let inside = sim(&[]);
+    assert!(!inside.contains("beyond its table"), "{inside}");
+    // 200 kt is μ 0.52, past the last μ node (0.40), from the first frame.
+    let fast = sim(&["--untrimmed", "--speed", "200"]);
+    assert!(
+        fast.contains(
+            "beyond its table in 42 of 42 frames, first at t = 0.000 s (μ above its last node"
+        ),
+        "{fast}"
+    );
+    // A trim in a 4,000 ft/min descent lies below the μz axis.
+    let out = tmp("beyond", "trim.json");
+    let (json, _) = with_json(
+        &[
+            "trim",
+            "--climb-fpm",
+            "-4000",
+            "--speeds",
+            "100",
+            "--out",
+            out.to_str().unwrap(),
+            "--rotor",
+            "map",
+            m,
+        ],
+        &out,
+    );
+    assert_eq!(
+        json["points"][0]["off_table"].as_str(),
+        Some("μz below its first node"),
+        "{json}"
+    );
+    // The served model flags each state beyond the table, and the flight
+    // summary counts them: with the collective down 4 in from the 115 kt
+    // trim, PSH dives off the table within 10 s.
+    let fly = |pilot: &str, name: &str| {
+        let summary = tmp("beyond", &format!("{name}.json"));
+        let (json, e) = with_json(
+            &[
+                "fly",
+                "--lockstep",
+                "--afap",
+                "--duration",
+                "10",
+                "--rerun",
+                "off",
+                "--pilot",
+                "hold",
+                pilot,
+                "--prefix",
+                &procs::prefix(&format!("beyond-{name}")),
+                "--input-log",
+                tmp("beyond", &format!("{name}.csv")).to_str().unwrap(),
+                "--summary-json",
+                summary.to_str().unwrap(),
+                "--rotor",
+                "map",
+                m,
+            ],
+            &summary,
+        );
+        (json["rotor_off_table_frames"].as_u64(), e)
+    };
+    let (frames, e) = fly("0,0,-4,0", "dive");
+    assert!(frames.is_some_and(|n| n > 0), "{frames:?} {e}");
+    assert!(
+        e.contains("serve: warning: the rotor surrogate was read beyond its table"),
+        "{e}"
+    );
+    let (frames, e) = fly("0,0,0,0", "level");
+    assert_eq!(frames, Some(0), "{e}");
+    assert!(!e.contains("beyond its table"), "{e}");
+}
+
+/// Run `args`, which must succeed, and read the JSON it wrote to `json`;
+/// with its standard error.
+fn with_json(args: &[&str], json: &Path) -> (serde_json::Value, String) {
+    let o = rotorlab(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    let text = std::fs::read_to_string(json).unwrap();
+    (serde_json::from_str(&text).unwrap(), stderr(&o))
+}

@@ -7,7 +7,7 @@
 
 use crate::error::MapError;
 use serde::{Deserialize, Serialize};
-use sim_core::Params;
+use sim_core::{OffTable, Params};
 
 /// Nodes per axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -261,15 +261,40 @@ impl Axes {
     /// (so a point on the trim line lies at the same offsets at every μ).
     #[inline]
     pub fn locate(&self, x: [f64; 4]) -> [(usize, f64); 4] {
+        let (m, v) = self.offsets(x);
+        [
+            m,
+            locate(&self.mu_z, v[1]),
+            locate(&self.collective, v[2]),
+            locate(&self.cyclic, v[3]),
+        ]
+    }
+
+    /// The axes the point `x` lies beyond (where [`Axes::locate`] clamps):
+    /// bit d for axis d in (μ, μz, θ0, B1s_w).
+    pub fn off_table(&self, x: [f64; 4]) -> OffTable {
+        let (_, v) = self.offsets(x);
+        let mut o = OffTable::INSIDE;
+        for (d, (a, v)) in self.all().into_iter().zip(v).enumerate() {
+            if v < a[0] {
+                o.below |= 1 << d;
+            }
+            if v > a[a.len() - 1] {
+                o.above |= 1 << d;
+            }
+        }
+        o
+    }
+
+    /// The μ cell of `x`, and `x` on the unsheared axes: μ itself, the
+    /// others less the shear interpolated at that cell (clamped at the
+    /// ends of μ).
+    #[inline]
+    fn offsets(&self, x: [f64; 4]) -> ((usize, f64), [f64; 4]) {
         let m = locate(&self.mu, x[0]);
         let (a, b) = (self.shear_at_node(m.0), self.shear_at_node(m.0 + 1));
         let s = |d: usize| a[d] + m.1 * (b[d] - a[d]);
-        [
-            m,
-            locate(&self.mu_z, x[1] - s(0)),
-            locate(&self.collective, x[2] - s(1)),
-            locate(&self.cyclic, x[3] - s(2)),
-        ]
+        (m, [x[0], x[1] - s(0), x[2] - s(1), x[3] - s(2)])
     }
 
     pub fn all(&self) -> [&[f64]; 4] {

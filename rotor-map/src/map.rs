@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use sim_core::flap_dynamics::FlapDynamics;
 use sim_core::rotor_model::{HubAnswer, HubLoads, HubQuery, RotorSurrogate};
 use sim_core::vec3::Vec3;
+use sim_core::OffTable;
 
 /// What a map was built from and under which conditions.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,6 +45,11 @@ pub struct Header {
     /// (format 4).
     pub flap: FlapDynamics,
 }
+
+/// The four table axes, for messages: in-plane advance ratio, the hub's
+/// own inflow along the shaft, collective and longitudinal cyclic in wind
+/// axes.
+pub const AXIS_NAMES: [&str; 4] = ["μ", "μz", "θ0", "B1s_w"];
 
 /// A rotor map: the header and, per node, the K tabulated values.
 #[derive(Debug, Clone, PartialEq)]
@@ -353,6 +359,14 @@ impl RotorSurrogate for RotorMap {
         (!self.header.flap.points().is_empty()).then_some(&self.header.flap)
     }
 
+    fn off_table(&self, q: &HubQuery) -> OffTable {
+        self.header.axes.off_table(self.coordinates(q))
+    }
+
+    fn table_axes(&self) -> &[&'static str] {
+        &AXIS_NAMES
+    }
+
     fn answer(&self, q: &HubQuery) -> HubAnswer {
         self.answer_with(q, Needed::All)
     }
@@ -552,5 +566,27 @@ mod tests {
         let m = synthetic(|x| x[0] + x[1] + x[2] + x[3]);
         let edge = m.interpolate([0.4, 0.1, 0.3, 0.3])[0];
         assert_eq!(m.interpolate([9.0, 9.0, 9.0, 9.0])[0], edge);
+    }
+
+    #[test]
+    fn off_table_names_the_axes_a_lookup_clamps() {
+        let mut m = synthetic(|x| x[0]);
+        let axes = &m.header.axes;
+        assert_eq!(axes.off_table([0.2, 0.0, 0.1, 0.0]), OffTable::INSIDE);
+        // The ends themselves are inside.
+        assert!(!axes.off_table([0.4, -0.05, 0.3, -0.3]).any());
+        let o = axes.off_table([0.45, -0.06, 0.1, 0.31]);
+        assert_eq!((o.below, o.above), (0b0010, 0b1001));
+        // On a sheared grid each μ's range moves with the shear: μz 0.11
+        // is beyond the plain axis but inside where the shear lifts it.
+        m.header.axes.shear = vec![
+            [0.0; 3],
+            [0.0; 3],
+            [0.0; 3],
+            [0.05, 0.0, 0.0],
+            [0.05, 0.0, 0.0],
+        ];
+        assert!(!m.header.axes.off_table([0.35, 0.11, 0.1, 0.0]).any());
+        assert_eq!(m.header.axes.off_table([0.0, 0.11, 0.1, 0.0]).above, 0b0010);
     }
 }

@@ -15,9 +15,11 @@ use crate::config;
 use crate::controls::Stick;
 use crate::dynamics::{evaluate, BodyMode, Outputs};
 use crate::error::{ConfigError, StepError};
+use crate::off_table::OffTable;
 use crate::params::Params;
 use crate::rotor_model::Rotor;
 use crate::state::*;
+use crate::surrogate::hub_query;
 use crate::vec3::{Quat, Vec3};
 use std::path::Path;
 
@@ -204,6 +206,17 @@ impl Model {
         self.frame += 1;
         self.last_input = *u;
         Ok(())
+    }
+
+    /// The table axes a surrogate rotor is read beyond at the current
+    /// state for input `u` (always inside for the blade-element rotor).
+    pub fn off_table(&self, u: &Stick) -> OffTable {
+        match &self.params.rotor_model {
+            Rotor::BladeElement => OffTable::INSIDE,
+            Rotor::Surrogate { surrogate, .. } => {
+                surrogate.off_table(&hub_query(&self.params, &self.state, u))
+            }
+        }
     }
 
     /// Everything the model computes at the current state for input `u`.

@@ -11,6 +11,7 @@
 //! [`RotorSurrogate`]; everything else in sim-core takes a [`Rotor`].
 
 use crate::flap_dynamics::FlapDynamics;
+use crate::off_table::OffTable;
 use crate::params::Params;
 use crate::surrogate::SurrogateBody;
 use crate::vec3::Vec3;
@@ -149,6 +150,15 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     fn flap(&self) -> Option<&FlapDynamics> {
         None
     }
+    /// The table axes `q` lies beyond, where the surrogate holds its edge
+    /// values (not called by the equations of motion: a diagnostic).
+    fn off_table(&self, _q: &HubQuery) -> OffTable {
+        OffTable::INSIDE
+    }
+    /// Names of the table's axes, in [`OffTable`]'s bit order.
+    fn table_axes(&self) -> &[&'static str] {
+        &[]
+    }
 }
 
 /// The blades as the body feels them when it accelerates: their mass and
@@ -252,6 +262,13 @@ impl Rotor {
     }
     pub fn is_blade_element(&self) -> bool {
         matches!(self, Rotor::BladeElement)
+    }
+    /// Names of a surrogate's table axes (none for the blade-element rotor).
+    pub fn table_axes(&self) -> &[&'static str] {
+        match self {
+            Rotor::BladeElement => &[],
+            Rotor::Surrogate { surrogate, .. } => surrogate.table_axes(),
+        }
     }
     /// One line for people.
     pub fn describe(&self) -> String {

@@ -276,13 +276,17 @@ pub fn trim(
     body_velocity(cond, rho, 0.0, 0.0)?;
     // From a cold start, walk up from hover in steps of at most 30 kt: each
     // trim starts from the last, where Newton's first Jacobian is reliable.
+    // The walk keeps the flight-path angle, so it starts from a plain
+    // hover: a descent walked at its full rate would start in the vortex
+    // ring, where momentum inflow has no steady answer.
     if guess.is_none() && cond.airspeed_kt > CONTINUATION_STEP_KT {
         let steps = (cond.airspeed_kt / CONTINUATION_STEP_KT).ceil() as usize;
         let mut prev: Option<TrimResult> = None;
         for k in 0..steps {
-            let kt = cond.airspeed_kt * k as f64 / steps as f64;
+            let f = k as f64 / steps as f64;
             let c = TrimCondition {
-                airspeed_kt: kt,
+                airspeed_kt: cond.airspeed_kt * f,
+                climb_fpm: cond.climb_fpm * f,
                 ..*cond
             };
             let t = trim(params, &c, prev.as_ref(), opts)?;

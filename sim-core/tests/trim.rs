@@ -113,6 +113,23 @@ fn bad_trim_requests_are_errors() {
 }
 
 #[test]
+fn a_cold_descent_trim_walks_up_from_a_plain_hover() {
+    // Regression: the walk from hover used the target's descent rate at
+    // every speed, so a 2,500 ft/min descent at 80 kt began with a hover
+    // descending at 1.1 times the hover induced velocity (the vortex ring)
+    // and failed there, at the collective stop.
+    let p = psh();
+    let c = TrimCondition {
+        climb_fpm: -2500.0,
+        ..TrimCondition::level(80.0, 90.0)
+    };
+    let t = trim(&p, &c, None, &TrimOptions::default()).unwrap();
+    assert!(t.converged, "{:?}", t.message);
+    assert_eq!(t.condition.airspeed_kt, 80.0);
+    assert_eq!(t.condition.climb_fpm, -2500.0);
+}
+
+#[test]
 fn cold_start_trims_and_climb_power_follows_energy() {
     // A cold start at speed walks up from hover (regression: at 80 kt the
     // first Newton step from the config's trim offsets used to run away).

@@ -190,6 +190,10 @@ pub struct Response {
     pub nonlinear: Vec<[f64; 9]>,
     pub nonlinear_raw: Vec<[f64; 9]>,
     pub linear: Vec<[f64; 9]>,
+    /// With a rotor map: the nonlinear run's samples beyond its table, and
+    /// the warning for people (`None` when every sample was inside).
+    pub off_table: sim_core::OffTableTally,
+    pub off_table_warning: Option<String>,
 }
 
 pub const COLUMNS: [&str; 9] = [
@@ -234,6 +238,7 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
     let (mut time, mut input, mut nl, mut raw) = (vec![], vec![], vec![], vec![]);
     let x0 = row(&m, &Stick::default());
     let zero = Stick::default();
+    let mut off_table = sim_core::OffTableTally::default();
     for k in 0..=n {
         let tk = k as f64 * dt;
         let uk = shape.value(tk);
@@ -241,6 +246,7 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
         time.push(tk);
         input.push(uk);
         let (xf, xb) = (row(&m, &stick), row(&unforced, &zero));
+        off_table.record(tk, m.off_table(&stick));
         raw.push(xf);
         nl.push(std::array::from_fn(|i| x0[i] + xf[i] - xb[i]));
         if k < n {
@@ -290,6 +296,8 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
         nonlinear: nl,
         nonlinear_raw: raw,
         linear: lin,
+        off_table_warning: off_table.warning(p.rotor_model.table_axes()),
+        off_table,
     })
 }
 

@@ -64,7 +64,8 @@ pub struct TrimAgreement {
     pub control_diff_pct: [f64; 4],
     pub torque_diff_pct: f64,
     pub pass: bool,
-    /// Why a point has no differences: a trim that failed.
+    /// Why a point has no differences (a trim that failed), or that the
+    /// map's trim lies beyond its table.
     pub note: Option<String>,
 }
 
@@ -85,7 +86,8 @@ pub struct ResponseAgreement {
     pub input: &'static str,
     pub bands: Vec<Band>,
     pub pass: bool,
-    /// Why there are no bands: the map could not fly the response.
+    /// Why there are no bands (the map could not fly the response), or
+    /// that the map's run went beyond its table.
     pub note: Option<String>,
 }
 
@@ -259,7 +261,10 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
                 pass: pitch.abs() <= TRIM_PITCH_DEG
                     && c.iter().all(|v| v.abs() <= TRIM_CONTROL_PCT)
                     && torque.abs() <= TRIM_TORQUE_PCT,
-                note: None,
+                note: m
+                    .off_table
+                    .as_ref()
+                    .map(|w| format!("the map's trim lies beyond its table ({w})")),
             }
         })
         .collect();
@@ -272,7 +277,8 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         let rb = response(a, &be, input)?;
         responses.push(match response(a, &map, input) {
             Ok(rm) => {
-                let agreement = compare(input, &rb, &rm);
+                let mut agreement = compare(input, &rb, &rm);
+                agreement.note = rm.off_table_warning.clone();
                 if let Some(dir) = &a.plots {
                     let path = dir.join(format!("{input}.svg"));
                     plot_response(&path, a.response_speed, &agreement, &rb, &rm)?;
@@ -417,7 +423,8 @@ impl CheckReport {
             "trim: map − blade-element (bands: pitch ±{TRIM_PITCH_DEG}°, controls ±{TRIM_CONTROL_PCT} % travel, torque ±{TRIM_TORQUE_PCT} %)\n  kt   pitch°    lat%    lon%    col%    ped%  torque%\n"
         );
         for t in &self.trim {
-            if let Some(n) = &t.note {
+            if t.pitch_diff_deg.is_nan() {
+                let n = t.note.as_deref().unwrap_or("no differences");
                 s += &format!("{:5.0}  OUT: {n}\n", t.airspeed_kt);
                 continue;
             }
@@ -433,6 +440,9 @@ impl CheckReport {
                 t.torque_diff_pct,
                 if t.pass { "ok" } else { "OUT" }
             );
+            if let Some(n) = &t.note {
+                s += &format!("       {n}\n");
+            }
         }
         s += "responses: worst |map − blade-element| of the increments from trim\n";
         for r in &self.responses {

@@ -125,6 +125,10 @@ pub struct SimSummary {
     pub sim_time: f64,
     /// The trim the run started from, if any.
     pub trim: Option<sim_core::trim::TrimResult>,
+    /// Frames a rotor map was read beyond its table, and the warning for
+    /// people (`None` when every frame was inside).
+    pub off_table: sim_core::OffTableTally,
+    pub off_table_warning: Option<String>,
 }
 
 /// The model a run starts from: trimmed at `speed_kt` (or the config's
@@ -209,6 +213,9 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
     // Each row is the state at a frame with the controls applied over the
     // step that led to it, as the served model publishes it.
     let row = |m: &Model| capture(m, &m.outputs(&m.last_input()));
+    let mut off_table = sim_core::OffTableTally::default();
+    let mut tally = |m: &Model| off_table.record(m.time(), m.off_table(&m.last_input()));
+    tally(&m);
     if let Some(w) = out.as_mut() {
         history::write_header(w)?;
         history::write_row(w, &row(&m))?;
@@ -216,6 +223,7 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
     for _ in 0..steps {
         m.step(&pilot(m.time()))
             .with_context(|| format!("simulation stopped at frame {}", m.frame()))?;
+        tally(&m);
         if let Some(w) = out.as_mut() {
             history::write_row(w, &row(&m))?;
         }
@@ -232,5 +240,7 @@ pub fn run(a: &SimArgs) -> Result<SimSummary> {
         frames: m.frame(),
         sim_time: m.time(),
         trim,
+        off_table_warning: off_table.warning(m.params().rotor_model.table_axes()),
+        off_table,
     })
 }

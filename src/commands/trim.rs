@@ -110,6 +110,9 @@ pub struct TrimPoint {
     pub residual_components: [f64; 6],
     pub limiting_control: Option<String>,
     pub message: Option<String>,
+    /// With a rotor map: the table axes the trim lies beyond, where the map
+    /// holds its edge values (`None` inside the table).
+    pub off_table: Option<String>,
     pub pitch_deg: f64,
     pub roll_deg: f64,
     pub stick_in: Axes4,
@@ -149,6 +152,8 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let mut tpp = [0.0; 3];
     let mut o = m.outputs(&u);
+    let off = m.off_table(&u);
+    let off_table = off.any().then(|| off.describe(p.rotor_model.table_axes()));
     for _ in 0..spr {
         // The held model cannot diverge from a trim it has just produced; a
         // failure would only stop the averaging early.
@@ -184,6 +189,7 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
         residual_components: t.residual,
         limiting_control: t.limiting_control.map(str::to_string),
         message: t.message.clone(),
+        off_table,
         pitch_deg: d(t.pitch),
         roll_deg: d(t.roll),
         stick_in: Axes4 {

@@ -189,6 +189,9 @@ pub struct FlySummary {
     /// Distinct frames the recorder received (frames + 1 with frame 0).
     pub frames_recorded: u64,
     pub frames_missed_by_recorder: u64,
+    /// Frames recorded with the rotor map read beyond its table
+    /// (`flags::ROTOR_OFF_TABLE`; the model process names the axes).
+    pub rotor_off_table_frames: u64,
     pub overruns: u64,
     pub pilot_loss_events: u64,
     pub rejected_inputs: u64,
@@ -460,6 +463,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         frames: h.frames_stepped,
         frames_recorded: rec.rows,
         frames_missed_by_recorder: rec.missed_frames,
+        rotor_off_table_frames: rec.off_table_frames,
         overruns: h.overruns,
         pilot_loss_events: h.pilot_loss_events,
         rejected_inputs: h.rejected_inputs,

@@ -23,6 +23,8 @@ pub struct Recorder {
     pub stick_to_state: Histogram,
     pub last: Option<SimState>,
     pub ended: bool,
+    /// Frames received with the rotor map read beyond its table.
+    pub off_table_frames: u64,
     last_seq: Option<u64>,
 }
 
@@ -68,6 +70,9 @@ impl Recorder {
                 history::write_row(w, s)?;
             }
             self.rows += 1;
+            if s.has(flags::ROTOR_OFF_TABLE) {
+                self.off_table_frames += 1;
+            }
         }
         self.last = Some(*s);
         Ok(())

@@ -88,6 +88,10 @@ pub struct ServeSummary {
     pub final_state: SimState,
     pub cleaned_dead_nodes: u64,
     pub trim: Option<sim_core::trim::TrimResult>,
+    /// Frames a rotor map was read beyond its table, and the warning for
+    /// people (`None` when every frame was inside).
+    pub off_table: sim_core::OffTableTally,
+    pub off_table_warning: Option<String>,
 }
 
 /// The model and everything the loop keeps about it.
@@ -109,6 +113,8 @@ struct Runtime {
     snapshots: BTreeMap<u32, Snapshot>,
     unknown_commands: u64,
     overruns: u64,
+    /// Frames stepped beyond a rotor map's table.
+    off_table: sim_core::OffTableTally,
 }
 
 impl Runtime {
@@ -130,6 +136,9 @@ impl Runtime {
         }
         if self.lockstep {
             f |= flags::LOCKSTEP;
+        }
+        if m.off_table(&m.last_input()).any() {
+            f |= flags::ROTOR_OFF_TABLE;
         }
         s.flags = f;
         s.input_seq = self.link.seq;
@@ -367,6 +376,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         snapshots: BTreeMap::new(),
         unknown_commands: 0,
         overruns: 0,
+        off_table: sim_core::OffTableTally::default(),
     };
     let steps_limit = a.duration.map(|d| (d / dt).round() as u64);
     let spin = rotorlab_wire::clock::spin_window(dt, a.spin_us);
@@ -376,6 +386,8 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     let mut sim_s = 0.0;
     let mut last_health = t_start;
     let mut was_lost = false;
+    rt.off_table
+        .record(rt.model.time(), rt.model.off_table(&rt.model.last_input()));
     rt.publish(&states, 0)?;
     'run: loop {
         if steps_limit.is_some_and(|n| steps >= n) || bus.termination_requested() {
@@ -441,6 +453,8 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
                     rt.frame += 1;
                     steps += 1;
                     sim_s += dt;
+                    let m = &rt.model;
+                    rt.off_table.record(m.time(), m.off_table(&u));
                 }
                 Err(e) => {
                     rt.diverged = true;
@@ -480,5 +494,9 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         final_state,
         cleaned_dead_nodes: bus.cleaned_dead_nodes,
         trim,
+        off_table_warning: rt
+            .off_table
+            .warning(rt.model.params().rotor_model.table_axes()),
+        off_table: rt.off_table,
     })
 }

@@ -72,6 +72,9 @@ pub mod flags {
     pub const END: u32 = 1 << 5;
     /// The model runs lock-step with the pilot.
     pub const LOCKSTEP: u32 = 1 << 6;
+    /// The rotor surrogate (a rotor map) is read beyond its table at this
+    /// state: it holds its edge values, so the rotor is extrapolated.
+    pub const ROTOR_OFF_TABLE: u32 = 1 << 7;
 }
 
 /// The model's state at the start of a frame, with the controls that were
