@@ -221,6 +221,11 @@ fn issue6_every_command_flies_the_map() {
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(s.contains(": 5 level trims, μ 0.000 to 0.34"), "{s}");
+    // ... and where its table ends (μ 0.40 at 650 ft/s is 154 kt).
+    assert!(
+        s.contains("table: μ to 0.400 (an in-plane airspeed of 154 kt); at μ 0.000: μz -0.10"),
+        "{s}"
+    );
     // `rotor-map drive` sets the map, marched along the blade-element
     // lateral step, against it: one CSV row a sample, both models' columns.
     let drive_csv = tmp("every", "drive.csv");

@@ -148,8 +148,37 @@ pub fn info(a: &InfoArgs) -> Result<String> {
         }
         _ => "no flap dynamics: the flapping is quasi-static".to_string(),
     };
+    // The table's ranges where they are flown: at the first and last μ
+    // node, in the flight's own values (the grid is sheared along the
+    // level trims).
+    let x = &h.axes;
+    let r = x.resolution();
+    let d = f64::to_degrees;
+    let at = |i: usize| {
+        let (lo, hi) = (
+            x.point(i, 0, 0, 0),
+            x.point(i, r.mu_z - 1, r.collective - 1, r.cyclic - 1),
+        );
+        format!(
+            "at μ {:.3}: μz {:+.4} to {:+.4}, θ0 {:.2}° to {:.2}°, B1s_w {:+.2}° to {:+.2}°",
+            lo[0],
+            lo[1],
+            hi[1],
+            d(lo[2]),
+            d(hi[2]),
+            d(lo[3]),
+            d(hi[3])
+        )
+    };
+    let table = format!(
+        "table: μ to {:.3} (an in-plane airspeed of {:.0} kt); {}; {}; held at its edges beyond (runs that go there are warned of)",
+        x.mu[r.mu - 1],
+        x.mu[r.mu - 1] * h.tip_speed_ft_s / sim_core::trim::KT_TO_FPS,
+        at(0),
+        at(r.mu - 1)
+    );
     Ok(format!(
-        "{}\nvehicle {}, built at {:.0} ft (ρ {:.6} slug/ft³), Ω {:.3} rad/s, Lock number {:.2}, load lag {:.4} s\n{} values per node, {} bytes in memory\n{flap}; {} solves marched instead of shot, {} nodes filled",
+        "{}\nvehicle {}, built at {:.0} ft (ρ {:.6} slug/ft³), Ω {:.3} rad/s, Lock number {:.2}, load lag {:.4} s\n{table}\n{} values per node, {} bytes in memory\n{flap}; {} solves marched instead of shot, {} nodes filled",
         sim_core::RotorSurrogate::describe(map.as_ref()),
         h.vehicle,
         h.altitude_ft,
