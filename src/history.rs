@@ -22,6 +22,7 @@ pub const COLUMNS: &[&str] = &[
     "p_dps",
     "q_dps",
     "r_dps",
+    "nz_g",
     "roll_deg",
     "pitch_deg",
     "yaw_deg",
@@ -78,6 +79,7 @@ pub fn write_row(w: &mut impl Write, s: &SimState) -> std::io::Result<()> {
         d(p),
         d(q),
         d(r),
+        s.load_factor_g,
         d(phi),
         d(theta),
         d(psi),
@@ -107,4 +109,76 @@ pub fn write_row(w: &mut impl Write, s: &SimState) -> std::io::Result<()> {
     }
     let line: Vec<String> = vals.iter().map(|x| format!("{x}")).collect();
     writeln!(w, "{}", line.join(","))
+}
+
+/// A time history read back (any CSV of numbers with a header line; the
+/// files this module writes are one).
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// Where it was read from, for messages.
+    pub path: std::path::PathBuf,
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Read a time history, refusing (with the file, the line and the field)
+/// a missing header, a row of another width and a field that is not a
+/// finite number.
+pub fn read(path: &std::path::Path) -> anyhow::Result<Table> {
+    use anyhow::{bail, Context};
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut lines = text.lines().enumerate();
+    let Some((_, header)) = lines.next() else {
+        bail!("{}: empty, not a time history", path.display());
+    };
+    let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
+    let mut rows = Vec::new();
+    for (i, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').collect();
+        if fields.len() != columns.len() {
+            bail!(
+                "{}: line {}: {} fields, but the header has {}",
+                path.display(),
+                i + 1,
+                fields.len(),
+                columns.len()
+            );
+        }
+        let row = fields
+            .iter()
+            .zip(&columns)
+            .map(|(f, c)| match f.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => bail!(
+                    "{}: line {}: `{c}` is `{}`, not a finite number",
+                    path.display(),
+                    i + 1,
+                    f.trim()
+                ),
+            })
+            .collect::<anyhow::Result<Vec<f64>>>()?;
+        rows.push(row);
+    }
+    Ok(Table {
+        path: path.to_path_buf(),
+        columns,
+        rows,
+    })
+}
+
+impl Table {
+    /// Column `name`, or an error naming the file and the column.
+    pub fn column(&self, name: &str) -> anyhow::Result<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name).ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: no column `{name}` (is it a rotorlab time history? `rotorlab sim --csv` writes one)",
+                self.path.display()
+            )
+        })?;
+        Ok(self.rows.iter().map(|r| r[i]).collect())
+    }
 }

@@ -3,6 +3,7 @@
 //! `main.rs` only parses arguments; each command is a testable `run`
 //! function here that takes its options and returns `anyhow::Result`.
 
+pub mod bands;
 pub mod commands;
 pub mod fly;
 pub mod history;

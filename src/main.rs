@@ -2,7 +2,7 @@
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
-use rotorlab::commands::{bench, freq, linearize, response, rotor_map, sim, trim};
+use rotorlab::commands::{bench, compare, freq, linearize, response, rotor_map, sim, trim};
 
 #[derive(Parser)]
 #[command(
@@ -38,6 +38,9 @@ enum Command {
     Response(response::ResponseArgs),
     /// Frequency response: linear Bode and a nonlinear sweep (CSV and SVG).
     Freq(freq::FreqArgs),
+    /// Judge a time history against a stored reference by the FAA
+    /// short-term bands (exit code 1 when outside).
+    Compare(compare::CompareArgs),
     /// Fly: start the model and the pilot station, record the flight.
     Fly(rotorlab::fly::FlyArgs),
     /// The model process: trim, then fly in real time over shared memory.
@@ -197,6 +200,13 @@ fn main() -> Result<()> {
             );
             if let Some(w) = &r.off_table_warning {
                 eprintln!("warning: {w}");
+            }
+        }
+        Command::Compare(a) => {
+            let r = compare::run(&a)?;
+            print!("{}", r.table());
+            if !r.pass {
+                std::process::exit(1);
             }
         }
         Command::Freq(a) => {

@@ -2,17 +2,9 @@
 //! not the right file, and flown by every command through `--rotor`.
 
 mod procs;
-use procs::{root, tmp, BIN};
+use procs::{root, rotorlab, tmp};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn rotorlab(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -3,6 +3,7 @@
 //! (`../shared/standards/sim-qualification-tolerances.md`, Table C2A):
 //! a level-flight trim sweep and the four standard responses.
 
+use crate::bands::{self, outline, Band, Judged, Quantity};
 use crate::commands::response::{self, ResponseArgs};
 use crate::commands::rotor::RotorArgs;
 use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
@@ -17,16 +18,6 @@ use std::path::{Path, PathBuf};
 pub const TRIM_PITCH_DEG: f64 = 1.5;
 pub const TRIM_CONTROL_PCT: f64 = 5.0;
 pub const TRIM_TORQUE_PCT: f64 = 3.0;
-/// Short-term response bands: pitch attitude (deg), pitch rate (deg/s),
-/// normal acceleration (g); roll and yaw rate (deg/s, or 10 % of the
-/// reference's peak when that is larger).
-pub const PITCH_DEG: f64 = 1.5;
-pub const PITCH_RATE_DPS: f64 = 2.0;
-pub const NZ_G: f64 = 0.1;
-pub const ROLL_RATE_DPS: f64 = 3.0;
-pub const YAW_RATE_DPS: f64 = 2.0;
-pub const RATE_FRACTION: f64 = 0.10;
-
 /// The four standard responses (thesis Figures 16–19).
 pub const RESPONSES: [&str; 4] = ["long-impulse", "lat-step", "lat-impulse", "pedal-doublet"];
 
@@ -67,18 +58,6 @@ pub struct TrimAgreement {
     /// Why a point has no differences (a trim that failed), or that the
     /// map's trim lies beyond its table.
     pub note: Option<String>,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct Band {
-    pub quantity: &'static str,
-    /// Largest |map − blade-element| over the window, and when.
-    pub worst: f64,
-    pub at_s: f64,
-    pub band: f64,
-    pub pass: bool,
-    /// When the difference first left the band.
-    pub first_out_s: Option<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -142,61 +121,43 @@ fn increment(r: &response::Response, k: usize, i: usize) -> f64 {
     r.nonlinear[k][i] - r.nonlinear[0][i]
 }
 
-/// The short-term bands judged: each quantity, its response column and
-/// its half-width, the rate bands widened to 10 % of the blade-element
-/// response's peak when that is larger.
-fn spec(be: &response::Response, n: usize) -> [(&'static str, usize, f64); 5] {
-    let peak = |i: usize| {
-        (0..n)
-            .map(|k| increment(be, k, i).abs())
-            .fold(0.0, f64::max)
-    };
-    [
-        ("pitch attitude (deg)", 7, PITCH_DEG),
-        ("pitch rate (deg/s)", 4, PITCH_RATE_DPS),
-        ("normal acceleration (g)", 8, NZ_G),
-        (
-            "roll rate (deg/s)",
-            3,
-            ROLL_RATE_DPS.max(RATE_FRACTION * peak(3)),
-        ),
-        (
-            "yaw rate (deg/s)",
-            5,
-            YAW_RATE_DPS.max(RATE_FRACTION * peak(5)),
-        ),
-    ]
+/// The response column (`response::COLUMNS`) each judged quantity is.
+fn column(q: Quantity) -> usize {
+    match q {
+        Quantity::PitchAttitude => 7,
+        Quantity::PitchRate => 4,
+        Quantity::NormalAcceleration => 8,
+        Quantity::RollRate => 3,
+        Quantity::YawRate => 5,
+    }
 }
 
-fn compare(
-    input: &'static str,
-    be: &response::Response,
-    map: &response::Response,
-) -> ResponseAgreement {
-    let n = be.time.len().min(map.time.len());
-    let bands: Vec<Band> = spec(be, n)
+/// Per judged quantity, the map's and the blade-element rotor's
+/// increments from their trims over their common samples.
+struct Increments {
+    time: Vec<f64>,
+    traces: Vec<(Quantity, Vec<f64>, Vec<f64>)>,
+}
+
+impl Increments {
+    fn of(be: &response::Response, map: &response::Response) -> Increments {
+        let n = be.time.len().min(map.time.len());
+        let inc = |r: &response::Response, i: usize| (0..n).map(|k| increment(r, k, i)).collect();
+        Increments {
+            time: be.time[..n].to_vec(),
+            traces: Quantity::ALL
+                .iter()
+                .map(|&q| (q, inc(map, column(q)), inc(be, column(q))))
+                .collect(),
+        }
+    }
+}
+
+fn compare(input: &'static str, inc: &Increments) -> ResponseAgreement {
+    let bands: Vec<Band> = inc
+        .traces
         .iter()
-        .map(|&(quantity, i, band)| {
-            let (mut worst, mut at_s, mut first_out_s) = (0.0f64, 0.0, None);
-            for k in 0..n {
-                let d = (increment(map, k, i) - increment(be, k, i)).abs();
-                if d > worst || !d.is_finite() {
-                    (worst, at_s) = (d, be.time[k]);
-                }
-                let inside = d <= band; // false for NaN too
-                if !inside && first_out_s.is_none() {
-                    first_out_s = Some(be.time[k]);
-                }
-            }
-            Band {
-                quantity,
-                worst,
-                at_s,
-                band,
-                pass: worst <= band,
-                first_out_s,
-            }
-        })
+        .map(|(q, map, be)| bands::judge(*q, &inc.time, map, be))
         .collect();
     ResponseAgreement {
         input,
@@ -277,11 +238,12 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         let rb = response(a, &be, input)?;
         responses.push(match response(a, &map, input) {
             Ok(rm) => {
-                let mut agreement = compare(input, &rb, &rm);
+                let inc = Increments::of(&rb, &rm);
+                let mut agreement = compare(input, &inc);
                 agreement.note = rm.off_table_warning.clone();
                 if let Some(dir) = &a.plots {
                     let path = dir.join(format!("{input}.svg"));
-                    plot_response(&path, a.response_speed, &agreement, &rb, &rm)?;
+                    plot_response(&path, a.response_speed, &agreement, &inc)?;
                 }
                 agreement
             }
@@ -304,16 +266,6 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
     }
     Ok(report)
-}
-
-/// A band drawn as one closed line: along its upper edge, back along its
-/// lower one.
-fn outline(upper: Vec<(f64, f64)>, lower: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    let first = upper.first().copied();
-    let mut v = upper;
-    v.extend(lower.into_iter().rev());
-    v.extend(first);
-    v
 }
 
 /// The trim differences against airspeed, each panel with its band.
@@ -373,46 +325,28 @@ fn plot_response(
     path: &Path,
     speed_kt: f64,
     agreement: &ResponseAgreement,
-    be: &response::Response,
-    map: &response::Response,
+    inc: &Increments,
 ) -> Result<()> {
-    use crate::plot::{panels, Panel, Series};
-    let n = be.time.len().min(map.time.len());
-    let trace = |r: &response::Response, i: usize, off: f64| -> Vec<(f64, f64)> {
-        (0..n)
-            .map(|k| (r.time[k], increment(r, k, i) + off))
-            .collect()
-    };
-    let all: Vec<Panel> = spec(be, n)
-        .iter()
-        .map(|&(quantity, i, band)| Panel {
-            y_label: quantity.into(),
-            series: vec![
-                Series::line("blade-element rotor", trace(be, i, 0.0)),
-                Series::line("rotor map", trace(map, i, 0.0)),
-                Series::limit(
-                    format!("band ±{band:.2}"),
-                    outline(trace(be, i, band), trace(be, i, -band)),
-                ),
-            ],
-        })
-        .collect();
-    let verdict = agreement
+    let judged: Vec<Judged> = agreement
         .bands
         .iter()
-        .filter_map(|b| b.first_out_s.map(|t| (t, b.quantity)))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map_or("inside every band".to_string(), |(t, q)| {
-            format!("out from {t:.2} s: {q}")
-        });
-    panels(
+        .zip(&inc.traces)
+        .map(|(band, (_, map, be))| Judged {
+            band,
+            run: map,
+            reference: be,
+        })
+        .collect();
+    bands::plot(
         path,
         &format!(
-            "{} at {speed_kt} kt, increments from trim: {verdict}",
-            agreement.input
+            "{} at {speed_kt} kt, increments from trim: {}",
+            agreement.input,
+            bands::verdict(&agreement.bands)
         ),
-        "time (s)",
-        &all,
+        &inc.time,
+        ("rotor map", "blade-element rotor"),
+        &judged,
     )
 }
 
@@ -451,17 +385,7 @@ impl CheckReport {
                 s += &format!("    {n}\n");
             }
             for b in &r.bands {
-                s += &format!(
-                    "    {:24} {:7.3} at {:4.2} s (band {:.3}) {}\n",
-                    b.quantity,
-                    b.worst,
-                    b.at_s,
-                    b.band,
-                    match b.first_out_s {
-                        None => "ok".to_string(),
-                        Some(t) => format!("OUT from {t:.2} s"),
-                    }
-                );
+                s += &format!("    {}\n", b.line());
             }
         }
         s += if self.passed {

@@ -1,4 +1,4 @@
-//! What the process-level tests (server.rs, bridge.rs) share: the binary,
+//! What the process-level tests share: the binary and a runner for it,
 //! per-test paths and prefixes, and a state subscriber in the test process.
 #![allow(dead_code)] // each test file uses its own subset
 
@@ -18,6 +18,15 @@ pub fn tmp(test: &str, name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("rotorlab-it-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
+}
+
+/// Run the `rotorlab` binary from the repository root and wait for it.
+pub fn rotorlab(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
 }
 
 /// A service prefix no other test (or run) uses.

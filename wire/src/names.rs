@@ -4,7 +4,7 @@
 use thiserror::Error;
 
 /// Bumped whenever a payload layout or a service's settings change.
-pub const WIRE_VERSION: u32 = 1;
+pub const WIRE_VERSION: u32 = 2;
 
 /// The prefix used when none is given.
 pub const DEFAULT_PREFIX: &str = "default";

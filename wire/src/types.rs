@@ -82,7 +82,7 @@ pub mod flags {
 /// they are also the controls in effect now, until the next input).
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("rotorlab::SimState::v1")]
+#[type_name("rotorlab::SimState::v2")]
 pub struct SimState {
     pub frame: u64,
     /// Bumped by reset and restore, so stations can rebase their scripts.
@@ -104,6 +104,9 @@ pub struct SimState {
     pub velocity_ned_fps: [f64; 3],
     /// True airspeed (ft/s), no wind.
     pub airspeed_fps: f64,
+    /// Normal load factor: the specific force along −z (body) over g, what
+    /// an accelerometer at the cg reads (1 in level flight).
+    pub load_factor_g: f64,
     /// Total stick (trim + pilot) clamped to the stops (in).
     pub stick_in: [f64; 4],
     /// The pilot input applied (in from trim).
@@ -255,6 +258,7 @@ impl SimState {
             quat_earth_from_body: [1.0, 0.0, 0.0, 0.0],
             velocity_ned_fps: [0.0; 3],
             airspeed_fps: 0.0,
+            load_factor_g: 0.0,
             stick_in: [0.0; 4],
             pilot_in: [0.0; 4],
             trim_in: [0.0; 4],
