@@ -219,6 +219,18 @@ impl Model {
         }
     }
 
+    /// The normal load factor at the current state, from its outputs `o`:
+    /// n_z = cos θ cos φ − (u̇_z + p v − q u)/g, gravity's share along body
+    /// z less the cg's inertial acceleration along it (z down), what an
+    /// accelerometer at the cg reads (1 in level flight).
+    pub fn load_factor(&self, o: &Outputs) -> f64 {
+        let s = &self.state;
+        let (phi, theta, _) = s.euler();
+        let (v, w) = (s.velocity_body(), s.rates_body());
+        let a_z = o.body_accel.z + w.x * v.y - w.y * v.x;
+        theta.cos() * phi.cos() - a_z / self.params.gravity
+    }
+
     /// Everything the model computes at the current state for input `u`.
     pub fn outputs(&self, u: &Stick) -> Outputs {
         let mut o = Outputs::default();

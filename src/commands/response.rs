@@ -175,7 +175,9 @@ pub fn shape_for(a: &ResponseArgs, dt: f64) -> (Axis, Shape, f64) {
     }
 }
 
-/// Time histories of (u v w p q r φ θ) and n_z, nonlinear and linear.
+/// Time histories of (u v w p q r φ θ) and the normal load factor n_z
+/// (`Model::load_factor`: the accelerometer reading, 1 in level flight),
+/// nonlinear and linear.
 ///
 /// `nonlinear` is the trim value plus the response to the input: the run
 /// with the input minus the same run without it. That removes the rotor's
@@ -230,9 +232,8 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
         let s = m.state();
         let (v, w) = (s.velocity_body(), s.rates_body());
         let (phi, theta, _) = s.euler();
-        let o = m.outputs(u);
-        // Normal load factor, positive up: −(ẇ + p v − q u)/g.
-        let nz = -(o.body_accel.z + w.x * v.y - w.y * v.x) / g;
+        // The accelerometer's normal load factor (`Model::load_factor`).
+        let nz = m.load_factor(&m.outputs(u));
         [v.x, v.y, v.z, d(w.x), d(w.y), d(w.z), d(phi), d(theta), nz]
     };
     let (mut time, mut input, mut nl, mut raw) = (vec![], vec![], vec![], vec![]);
@@ -269,13 +270,16 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
     let xs = sim_core::linear::simulate(&ar, &br, &us, dt);
     let (u0, v0) = (x0[0], x0[1]);
     let (p0, q0) = (x0[3].to_radians(), x0[4].to_radians());
+    let (phi0, theta0) = (x0[6].to_radians(), x0[7].to_radians());
     let lin = xs
         .iter()
         .zip(&us)
         .map(|(x, u): (&DVector<f64>, &Vec<f64>)| {
             let xd = &ar * x + &br * DVector::from_column_slice(u);
-            // Δn_z from Δẇ + Δ(p v − q u), linearised about trim.
+            // Δn_z = Δ(cos θ cos φ) − Δ(ẇ + p v − q u)/g, linearised
+            // about trim.
             let daz = xd[2] + p0 * x[1] + v0 * x[3] - q0 * x[0] - u0 * x[4];
+            let dgz = -theta0.sin() * phi0.cos() * x[7] - theta0.cos() * phi0.sin() * x[6];
             [
                 x0[0] + x[0],
                 x0[1] + x[1],
@@ -285,7 +289,7 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
                 x0[5] + d(x[5]),
                 x0[6] + d(x[6]),
                 x0[7] + d(x[7]),
-                x0[8] - daz / g,
+                x0[8] + dgz - daz / g,
             ]
         })
         .collect();

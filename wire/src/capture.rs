@@ -4,7 +4,6 @@
 
 use crate::types::SimState;
 use sim_core::state::{AZIMUTH, MAX_BLADES, ROTOR_SPEED};
-use sim_core::vec3::Vec3;
 use sim_core::{Model, Outputs};
 
 /// The model's current state with `o`, its outputs for the input last
@@ -30,7 +29,7 @@ pub fn capture(m: &Model, o: &Outputs) -> SimState {
     st.quat_earth_from_body = [q.w, q.x, q.y, q.z];
     st.velocity_ned_fps = v_ned.to_array();
     st.airspeed_fps = (v_ned - p.wind_ned).norm();
-    st.load_factor_g = load_factor(p.gravity, phi, theta, v_body, s.rates_body(), o.body_accel);
+    st.load_factor_g = m.load_factor(o);
     st.stick_in = [o.stick.lat, o.stick.lon, o.stick.col, o.stick.ped];
     st.pilot_in = [pilot.lat, pilot.lon, pilot.col, pilot.ped];
     st.trim_in = [trim.lat, trim.lon, trim.col, trim.ped];
@@ -58,10 +57,4 @@ pub fn capture(m: &Model, o: &Outputs) -> SimState {
     st.hub_body_ft = p.rotor.hub.to_array();
     st.tail_rotor_body_ft = p.tail_rotor.location.to_array();
     st
-}
-
-/// n_z = cos θ cos φ − (ẇ + p v − q u)/g: gravity's share along body z
-/// less the cg's inertial acceleration along z (body axes, z down).
-fn load_factor(g: f64, phi: f64, theta: f64, v: Vec3, w: Vec3, v_dot: Vec3) -> f64 {
-    theta.cos() * phi.cos() - (v_dot.z + w.x * v.y - w.y * v.x) / g
 }
