@@ -113,6 +113,8 @@ fn issue5_recording_holds_the_expected_entities_and_rows() {
         "/world/vehicle/rotor/blades",
         "/world/velocity_quarter_second",
         "/plots/attitude/roll_deg",
+        "/plots/flight/nz_g",
+        "/plots/health/rotor_off_table",
         "/plots/stick/col_in",
         "/plots/rotor/power_hp",
         "/plots/flapping/flap4_deg",

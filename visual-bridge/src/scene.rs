@@ -9,6 +9,7 @@
 
 use rerun::blueprint::{Blueprint, ContainerLike, Grid, Horizontal, Spatial3DView, TimeSeriesView};
 use rerun::RecordingStream;
+use rotorlab_wire::types::flags;
 use rotorlab_wire::{Health, SimState};
 use std::collections::VecDeque;
 
@@ -172,7 +173,8 @@ impl Scene {
         let [lat, lon, col, ped] = s.stick_in;
         let [th0, a1s, b1s, thtr] = s.swashplate_rad;
         let [a0, a1, b1] = s.tpp_rad;
-        let series: [(&str, f64); 23] = [
+        let off_table = f64::from(u8::from(s.flags & flags::ROTOR_OFF_TABLE != 0));
+        let series: [(&str, f64); 25] = [
             ("attitude/roll_deg", d(phi)),
             ("attitude/pitch_deg", d(theta)),
             ("attitude/yaw_deg", d(psi)),
@@ -185,6 +187,7 @@ impl Scene {
             ),
             ("flight/altitude_ft", -p[2]),
             ("flight/vertical_speed_fpm", -v[2] * 60.0),
+            ("flight/nz_g", s.load_factor_g),
             ("stick/lat_in", lat),
             ("stick/lon_in", lon),
             ("stick/col_in", col),
@@ -199,6 +202,8 @@ impl Scene {
             ("rotor/thrust_lb", s.rotor_thrust_lb),
             ("rotor/torque_ftlb", s.shaft_torque_ftlb),
             ("rotor/power_hp", s.shaft_power_ftlbps / 550.0),
+            // 1 where a rotor map is read beyond its table.
+            ("health/rotor_off_table", off_table),
         ];
         for (name, value) in series {
             r.log(format!("plots/{name}"), &rerun::Scalars::single(value))?;
