@@ -254,6 +254,31 @@ fn bounds(p: &Params) -> [(f64, f64); 6] {
 
 /// Trim the vehicle at `cond`, starting from `guess` (previous point of a
 /// sweep) or from the config's trim offsets and a level attitude.
+/// Trim at `cond` from hover in `steps` equal steps of airspeed and climb
+/// rate, each from the last; the first stage that fails ends it.
+fn walk(
+    params: &Params,
+    cond: &TrimCondition,
+    opts: &TrimOptions,
+    steps: usize,
+) -> Result<TrimResult, TrimError> {
+    let mut prev: Option<TrimResult> = None;
+    for k in 0..steps {
+        let f = k as f64 / steps as f64;
+        let c = TrimCondition {
+            airspeed_kt: cond.airspeed_kt * f,
+            climb_fpm: cond.climb_fpm * f,
+            ..*cond
+        };
+        let t = trim(params, &c, prev.as_ref(), opts)?;
+        if !t.converged {
+            return Ok(t);
+        }
+        prev = Some(t);
+    }
+    trim(params, cond, prev.as_ref(), opts)
+}
+
 pub fn trim(
     params: &Params,
     cond: &TrimCondition,
@@ -279,23 +304,18 @@ pub fn trim(
     // The walk keeps the flight-path angle, so it starts from a plain
     // hover: a descent walked at its full rate would start in the vortex
     // ring, where momentum inflow has no steady answer.
+    // A walk whose steps were too long for that (a steep descent, where
+    // the inflow changes fast with speed) goes once more in half steps; if
+    // that fails too, the walk that got further tells why.
     if guess.is_none() && cond.airspeed_kt > CONTINUATION_STEP_KT {
         let steps = (cond.airspeed_kt / CONTINUATION_STEP_KT).ceil() as usize;
-        let mut prev: Option<TrimResult> = None;
-        for k in 0..steps {
-            let f = k as f64 / steps as f64;
-            let c = TrimCondition {
-                airspeed_kt: cond.airspeed_kt * f,
-                climb_fpm: cond.climb_fpm * f,
-                ..*cond
-            };
-            let t = trim(params, &c, prev.as_ref(), opts)?;
-            if !t.converged {
-                return Ok(t);
-            }
-            prev = Some(t);
+        let t = walk(params, cond, opts, steps)?;
+        if t.converged {
+            return Ok(t);
         }
-        return trim(params, cond, prev.as_ref(), opts);
+        let finer = walk(params, cond, opts, 2 * steps)?;
+        let further = finer.converged || finer.condition.airspeed_kt > t.condition.airspeed_kt;
+        return Ok(if further { finer } else { t });
     }
     let mut ev = Evaluator {
         params,

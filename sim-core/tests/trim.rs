@@ -127,6 +127,16 @@ fn a_cold_descent_trim_walks_up_from_a_plain_hover() {
     assert!(t.converged, "{:?}", t.message);
     assert_eq!(t.condition.airspeed_kt, 80.0);
     assert_eq!(t.condition.climb_fpm, -2500.0);
+    // A 41° glide path (4,000 ft/min at 60 kt): the walk's one step from
+    // 30 kt at 2,000 ft/min is too long for Newton, so it walks again in
+    // 15 kt steps (the blade-element rotor failed here with 30 kt steps).
+    let steep = TrimCondition {
+        climb_fpm: -4000.0,
+        ..TrimCondition::level(60.0, 90.0)
+    };
+    let t = trim(&p, &steep, None, &TrimOptions::default()).unwrap();
+    assert!(t.converged, "{:?}", t.message);
+    assert_eq!(t.condition.airspeed_kt, 60.0);
 }
 
 #[test]
