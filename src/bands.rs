@@ -140,45 +140,56 @@ pub fn outline(upper: Vec<(f64, f64)>, lower: Vec<(f64, f64)>) -> Vec<(f64, f64)
     v
 }
 
-/// One judged quantity for [`plot`]: both traces, sampled at the same
-/// times, and its band.
-pub struct Judged<'a> {
-    pub band: &'a Band,
-    pub run: &'a [f64],
-    pub reference: &'a [f64],
+/// A run and its reference sampled together: per judged quantity, the
+/// run's trace and the reference's.
+pub struct Traces {
+    pub time: Vec<f64>,
+    pub traces: Vec<(Quantity, Vec<f64>, Vec<f64>)>,
 }
 
-/// Each judged quantity in its own panel: the run, the reference and the
-/// band about the reference (SVG).
-pub fn plot(
-    path: &Path,
-    title: &str,
-    time: &[f64],
-    (run_name, reference_name): (&str, &str),
-    judged: &[Judged],
-) -> Result<()> {
-    use crate::plot::{panels, Panel, Series};
-    let trace = |v: &[f64], off: f64| -> Vec<(f64, f64)> {
-        time.iter().zip(v).map(|(&t, &y)| (t, y + off)).collect()
-    };
-    let all: Vec<Panel> = judged
-        .iter()
-        .map(|j| Panel {
-            y_label: j.band.quantity.into(),
-            series: vec![
-                Series::line(reference_name, trace(j.reference, 0.0)),
-                Series::line(run_name, trace(j.run, 0.0)),
-                Series::limit(
-                    format!("band ±{:.2}", j.band.band),
-                    outline(
-                        trace(j.reference, j.band.band),
-                        trace(j.reference, -j.band.band),
+impl Traces {
+    /// Each quantity judged by its band ([`judge`]).
+    pub fn judge(&self) -> Vec<Band> {
+        self.traces
+            .iter()
+            .map(|(q, run, reference)| judge(*q, &self.time, run, reference))
+            .collect()
+    }
+
+    /// Each judged quantity in its own panel: the run, the reference and
+    /// the band about the reference (SVG). `bands` are [`Traces::judge`]'s.
+    pub fn plot(
+        &self,
+        path: &Path,
+        title: &str,
+        (run_name, reference_name): (&str, &str),
+        bands: &[Band],
+    ) -> Result<()> {
+        use crate::plot::{panels, Panel, Series};
+        let trace = |v: &[f64], off: f64| -> Vec<(f64, f64)> {
+            self.time
+                .iter()
+                .zip(v)
+                .map(|(&t, &y)| (t, y + off))
+                .collect()
+        };
+        let all: Vec<Panel> = bands
+            .iter()
+            .zip(&self.traces)
+            .map(|(b, (_, run, reference))| Panel {
+                y_label: b.quantity.into(),
+                series: vec![
+                    Series::line(reference_name, trace(reference, 0.0)),
+                    Series::line(run_name, trace(run, 0.0)),
+                    Series::limit(
+                        format!("band ±{:.2}", b.band),
+                        outline(trace(reference, b.band), trace(reference, -b.band)),
                     ),
-                ),
-            ],
-        })
-        .collect();
-    panels(path, title, "time (s)", &all)
+                ],
+            })
+            .collect();
+        panels(path, title, "time (s)", &all)
+    }
 }
 
 #[cfg(test)]

@@ -118,25 +118,20 @@ fn a_cold_descent_trim_walks_up_from_a_plain_hover() {
     // every speed, so a 2,500 ft/min descent at 80 kt began with a hover
     // descending at 1.1 times the hover induced velocity (the vortex ring)
     // and failed there, at the collective stop.
+    // Then a 41° glide path (4,000 ft/min at 60 kt): the walk's one step
+    // from 30 kt at 2,000 ft/min is too long for Newton, so it walks again
+    // in 15 kt steps (the blade-element rotor failed here with 30 kt steps).
     let p = psh();
-    let c = TrimCondition {
-        climb_fpm: -2500.0,
-        ..TrimCondition::level(80.0, 90.0)
-    };
-    let t = trim(&p, &c, None, &TrimOptions::default()).unwrap();
-    assert!(t.converged, "{:?}", t.message);
-    assert_eq!(t.condition.airspeed_kt, 80.0);
-    assert_eq!(t.condition.climb_fpm, -2500.0);
-    // A 41° glide path (4,000 ft/min at 60 kt): the walk's one step from
-    // 30 kt at 2,000 ft/min is too long for Newton, so it walks again in
-    // 15 kt steps (the blade-element rotor failed here with 30 kt steps).
-    let steep = TrimCondition {
-        climb_fpm: -4000.0,
-        ..TrimCondition::level(60.0, 90.0)
-    };
-    let t = trim(&p, &steep, None, &TrimOptions::default()).unwrap();
-    assert!(t.converged, "{:?}", t.message);
-    assert_eq!(t.condition.airspeed_kt, 60.0);
+    for (kt, fpm) in [(80.0, -2500.0), (60.0, -4000.0)] {
+        let c = TrimCondition {
+            climb_fpm: fpm,
+            ..TrimCondition::level(kt, 90.0)
+        };
+        let t = trim(&p, &c, None, &TrimOptions::default()).unwrap();
+        assert!(t.converged, "{kt} kt, {fpm} ft/min: {:?}", t.message);
+        assert_eq!(t.condition.airspeed_kt, kt);
+        assert_eq!(t.condition.climb_fpm, fpm);
+    }
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! for regression tests of scripted flights. Exit code 1 when a quantity
 //! leaves its band.
 
-use crate::bands::{self, Band, Judged, Quantity};
+use crate::bands::{self, Band, Quantity, Traces};
 use crate::history;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
@@ -136,10 +136,9 @@ pub fn run(a: &CompareArgs) -> Result<CompareReport> {
         }
         traces.push((q, r, f));
     }
-    let bands: Vec<Band> = traces
-        .iter()
-        .map(|(q, r, f)| bands::judge(*q, &time, r, f))
-        .collect();
+    let traces = Traces { time, traces };
+    let bands = traces.judge();
+    let time = &traces.time;
     let report = CompareReport {
         run: a.run.display().to_string(),
         reference: a.reference.display().to_string(),
@@ -151,18 +150,8 @@ pub fn run(a: &CompareArgs) -> Result<CompareReport> {
         bands,
     };
     if let Some(path) = &a.plot {
-        let judged: Vec<Judged> = report
-            .bands
-            .iter()
-            .zip(&traces)
-            .map(|(band, (_, r, f))| Judged {
-                band,
-                run: r,
-                reference: f,
-            })
-            .collect();
         let how = if a.absolute { "values" } else { "increments" };
-        bands::plot(
+        traces.plot(
             path,
             &format!(
                 "{} against {} ({how}): {}",
@@ -170,9 +159,8 @@ pub fn run(a: &CompareArgs) -> Result<CompareReport> {
                 a.reference.display(),
                 bands::verdict(&report.bands)
             ),
-            &time,
             ("run", "reference"),
-            &judged,
+            &report.bands,
         )?;
     }
     if let Some(path) = &a.json {

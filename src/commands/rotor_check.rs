@@ -3,7 +3,7 @@
 //! (`../shared/standards/sim-qualification-tolerances.md`, Table C2A):
 //! a level-flight trim sweep and the four standard responses.
 
-use crate::bands::{self, outline, Band, Judged, Quantity};
+use crate::bands::{self, outline, Band, Quantity, Traces};
 use crate::commands::response::{self, ResponseArgs};
 use crate::commands::rotor::RotorArgs;
 use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
@@ -134,31 +134,20 @@ fn column(q: Quantity) -> usize {
 
 /// Per judged quantity, the map's and the blade-element rotor's
 /// increments from their trims over their common samples.
-struct Increments {
-    time: Vec<f64>,
-    traces: Vec<(Quantity, Vec<f64>, Vec<f64>)>,
-}
-
-impl Increments {
-    fn of(be: &response::Response, map: &response::Response) -> Increments {
-        let n = be.time.len().min(map.time.len());
-        let inc = |r: &response::Response, i: usize| (0..n).map(|k| increment(r, k, i)).collect();
-        Increments {
-            time: be.time[..n].to_vec(),
-            traces: Quantity::ALL
-                .iter()
-                .map(|&q| (q, inc(map, column(q)), inc(be, column(q))))
-                .collect(),
-        }
+fn increments(be: &response::Response, map: &response::Response) -> Traces {
+    let n = be.time.len().min(map.time.len());
+    let inc = |r: &response::Response, i: usize| (0..n).map(|k| increment(r, k, i)).collect();
+    Traces {
+        time: be.time[..n].to_vec(),
+        traces: Quantity::ALL
+            .iter()
+            .map(|&q| (q, inc(map, column(q)), inc(be, column(q))))
+            .collect(),
     }
 }
 
-fn compare(input: &'static str, inc: &Increments) -> ResponseAgreement {
-    let bands: Vec<Band> = inc
-        .traces
-        .iter()
-        .map(|(q, map, be)| bands::judge(*q, &inc.time, map, be))
-        .collect();
+fn compare(input: &'static str, inc: &Traces) -> ResponseAgreement {
+    let bands = inc.judge();
     ResponseAgreement {
         input,
         pass: bands.iter().all(|b| b.pass),
@@ -238,7 +227,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         let rb = response(a, &be, input)?;
         responses.push(match response(a, &map, input) {
             Ok(rm) => {
-                let inc = Increments::of(&rb, &rm);
+                let inc = increments(&rb, &rm);
                 let mut agreement = compare(input, &inc);
                 agreement.note = rm.off_table_warning.clone();
                 if let Some(dir) = &a.plots {
@@ -325,28 +314,17 @@ fn plot_response(
     path: &Path,
     speed_kt: f64,
     agreement: &ResponseAgreement,
-    inc: &Increments,
+    inc: &Traces,
 ) -> Result<()> {
-    let judged: Vec<Judged> = agreement
-        .bands
-        .iter()
-        .zip(&inc.traces)
-        .map(|(band, (_, map, be))| Judged {
-            band,
-            run: map,
-            reference: be,
-        })
-        .collect();
-    bands::plot(
+    inc.plot(
         path,
         &format!(
             "{} at {speed_kt} kt, increments from trim: {}",
             agreement.input,
             bands::verdict(&agreement.bands)
         ),
-        &inc.time,
         ("rotor map", "blade-element rotor"),
-        &judged,
+        &agreement.bands,
     )
 }
 
