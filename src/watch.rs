@@ -83,7 +83,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             next_print = s.time_s + a.every;
             let d = f64::to_degrees;
             out(&format!(
-                "t {:7.2} s  frame {:6}  {:6.1} kt  alt {:7.1} ft  roll {:6.2}°  pitch {:6.2}°  hdg {:6.1}°  stick {:.2} {:.2} {:.2} {:.2} in{}",
+                "t {:7.2} s  frame {:6}  {:6.1} kt  alt {:7.1} ft  roll {:6.2}°  pitch {:6.2}°  hdg {:6.1}°  n_z {:5.2} g  stick {:.2} {:.2} {:.2} {:.2} in{}{}",
                 s.time_s,
                 s.frame,
                 s.airspeed_fps / sim_core::trim::KT_TO_FPS,
@@ -91,11 +91,13 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
                 d(s.euler_rad[0]),
                 d(s.euler_rad[1]),
                 d(s.euler_rad[2]),
+                s.load_factor_g,
                 s.stick_in[0],
                 s.stick_in[1],
                 s.stick_in[2],
                 s.stick_in[3],
-                if s.flags & rotorlab_wire::types::flags::PILOT_LOST != 0 { "  PILOT LOST" } else { "" }
+                if s.flags & rotorlab_wire::types::flags::PILOT_LOST != 0 { "  PILOT LOST" } else { "" },
+                if s.flags & rotorlab_wire::types::flags::ROTOR_OFF_TABLE != 0 { "  ROTOR MAP OFF TABLE" } else { "" }
             ));
         }
         while let Ok(Some(h)) = health.try_recv() {

@@ -202,6 +202,12 @@ fn issue5_zenoh_subscriber_gets_every_frame_at_the_model_rate_for_10_s() {
         1.0 / dt
     );
     assert_eq!(gaps, 0, "frames missing on zenoh");
+    // The pilot holds the trim: the accelerometer reads 1 g, within the
+    // N/rev shake.
+    let nz = got.iter().map(|s| (s.load_factor_g - 1.0).abs());
+    let worst = nz.fold(0.0, f64::max);
+    eprintln!("zenoh: n_z within {worst:.4} g of 1 g");
+    assert!(worst < 0.05, "n_z off 1 g by {worst}");
     assert!(
         (rate * dt - 1.0).abs() < 0.03,
         "{rate} Hz is not the model's rate"

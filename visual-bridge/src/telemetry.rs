@@ -6,14 +6,14 @@ use rotorlab_wire::{Health, SimState};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// "RLS1": state record, version 1.
-pub const STATE_MAGIC: u32 = u32::from_le_bytes(*b"RLS1");
+/// "RLS2": state record, version 2 (version 1 had no load factor).
+pub const STATE_MAGIC: u32 = u32::from_le_bytes(*b"RLS2");
 /// "RLH1": health record, version 1.
 pub const HEALTH_MAGIC: u32 = u32::from_le_bytes(*b"RLH1");
 /// "RLP1": remote pilot input, version 1.
 pub const PILOT_MAGIC: u32 = u32::from_le_bytes(*b"RLP1");
 
-pub const STATE_LEN: usize = 352;
+pub const STATE_LEN: usize = 360;
 pub const HEALTH_LEN: usize = 104;
 pub const PILOT_LEN: usize = 72;
 
@@ -131,6 +131,8 @@ pub struct StateRecord {
     /// CLOCK_MONOTONIC when the model published the frame (ns): latency
     /// for consumers on the same machine.
     pub publish_ns: u64,
+    /// The accelerometer's normal load factor (g; 1 in level flight).
+    pub load_factor_g: f64,
 }
 
 impl StateRecord {
@@ -155,6 +157,7 @@ impl StateRecord {
             lag_rad: s.lag_rad,
             azimuth_rad: s.azimuth_rad,
             publish_ns: s.publish_ns,
+            load_factor_g: s.load_factor_g,
         }
     }
 
@@ -183,6 +186,7 @@ impl StateRecord {
                 o.f32s(&self.lag_rad);
                 o.f32s(&self.azimuth_rad);
                 o.u64(self.publish_ns);
+                o.f64(self.load_factor_g);
                 o.0
             }
         }
@@ -233,6 +237,7 @@ impl StateRecord {
             lag_rad: i.f32s(),
             azimuth_rad: i.f32s(),
             publish_ns: i.u64(),
+            load_factor_g: i.f64(),
         })
     }
 }
@@ -405,6 +410,7 @@ mod tests {
         s.blades = 4;
         s.flap_rad[3] = 0.125;
         s.stick_in = [4.7, 4.3, 10.5, 2.6];
+        s.load_factor_g = 1.25;
         s
     }
 
@@ -438,6 +444,12 @@ mod tests {
         let b = StateRecord::of(&state()).encode(Encoding::Compact);
         assert!(matches!(
             StateRecord::decode(&b[..100]),
+            Err(DecodeError::Length { .. })
+        ));
+        let mut v1 = b[..352].to_vec();
+        v1[..4].copy_from_slice(b"RLS1");
+        assert!(matches!(
+            StateRecord::decode(&v1),
             Err(DecodeError::Length { .. })
         ));
         let mut bad = b.clone();
