@@ -28,6 +28,7 @@ pub struct WatchArgs {
 /// What a watch saw.
 #[derive(Debug, Clone, Default)]
 pub struct WatchSummary {
+    /// Distinct frames received.
     pub states: u64,
     /// Frame numbers skipped between consecutive states.
     pub gaps: u64,
@@ -73,13 +74,18 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             continue;
         };
         let s = StateRecord::decode(&sample.payload().to_bytes()).context("state payload")?;
-        latency.record_ns(rotorlab_wire::clock::monotonic_ns().saturating_sub(s.publish_ns));
-        if let Some(f) = last {
-            sum.gaps += s.frame.saturating_sub(f + 1);
+        // The bridge sends the last frame again flagged END (and a frozen
+        // model repeats its frame): count and time each frame once.
+        let fresh = last.is_none_or(|f| s.frame > f);
+        if fresh {
+            latency.record_ns(rotorlab_wire::clock::monotonic_ns().saturating_sub(s.publish_ns));
+            if let Some(f) = last {
+                sum.gaps += s.frame - f - 1;
+            }
+            last = Some(s.frame);
+            sum.states += 1;
         }
-        last = Some(s.frame);
-        sum.states += 1;
-        if s.time_s >= next_print {
+        if fresh && s.time_s >= next_print {
             next_print = s.time_s + a.every;
             let d = f64::to_degrees;
             out(&format!(

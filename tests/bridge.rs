@@ -7,6 +7,8 @@ mod procs;
 use procs::{prefix, root, tmp, Watch, BIN};
 use std::collections::BTreeMap;
 use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 use visual_bridge::telemetry::{Encoding, PilotRecord, StateRecord};
 use visual_bridge::zenoh_link::{keys, open, Endpoints};
@@ -212,6 +214,91 @@ fn issue5_zenoh_subscriber_gets_every_frame_at_the_model_rate_for_10_s() {
         (rate * dt - 1.0).abs() < 0.03,
         "{rate} Hz is not the model's rate"
     );
+    assert!(model.wait().unwrap().success());
+    let _ = pilot.wait();
+    let _ = b.wait();
+}
+
+/// `rotorlab watch`, the remote consumer, follows a flight over Zenoh to
+/// its end: every frame, the normal load factor at 1 g while the pilot
+/// holds the trim, the health records, and the model's END.
+#[test]
+fn issue5_watch_follows_a_flight_over_zenoh_to_its_end() {
+    let p = prefix("watch-cli");
+    let port = free_port();
+    let vehicle = format!("watch{}", std::process::id());
+    let mut b = bridge(&p, &vehicle, port, &[]);
+    // A client of our own notes the last frame the bridge published.
+    let z = zenoh_client(port);
+    let last_frame = Arc::new(AtomicU64::new(0));
+    let seen = last_frame.clone();
+    let _sub = z
+        .declare_subscriber(keys(&vehicle)[0].clone())
+        .callback(move |s| {
+            if let Ok(r) = StateRecord::decode(&s.payload().to_bytes()) {
+                seen.fetch_max(r.frame, Ordering::Relaxed);
+            }
+        })
+        .wait()
+        .unwrap();
+    let w = Command::new(BIN)
+        .args(strings(&[
+            "watch",
+            "--vehicle",
+            &vehicle,
+            "--every",
+            "0.5",
+            "--duration",
+            "60",
+        ]))
+        .arg(format!("--connect={}", endpoint(port)))
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    let mut pilot = station(&p);
+    let mut model = serve(&p, "4", "2");
+    let out = w.wait_with_output().unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    eprintln!("{stdout}{stderr}");
+    assert!(out.status.success(), "watch failed: {stderr}");
+    assert!(stdout.contains("the model finished"), "no END seen");
+    assert!(stdout.contains("health: frame time"), "no health record");
+    assert!(stderr.contains("(0 frames missing)"), "{stderr}");
+    // Each frame once, from the first watch printed to the last the
+    // bridge published: the END repeat of the last frame is not counted.
+    let first: u64 = stdout
+        .lines()
+        .find_map(|l| {
+            l.split("frame")
+                .nth(1)?
+                .split_whitespace()
+                .next()?
+                .parse()
+                .ok()
+        })
+        .expect("no state line");
+    let last = last_frame.load(Ordering::Relaxed);
+    let states = format!("watch: {} states", last + 1 - first);
+    assert!(
+        last > 300 && stderr.contains(&states),
+        "expected {states} (frames {first}..={last}): {stderr}"
+    );
+    // A state line reads "... n_z  1.00 g ...".
+    let nz: Vec<f64> = stdout
+        .lines()
+        .filter_map(|l| l.split("n_z").nth(1))
+        .filter_map(|r| r.split_whitespace().next()?.parse().ok())
+        .collect();
+    assert!(nz.len() >= 6, "{} state lines in 4 s at 0.5 s", nz.len());
+    for g in &nz {
+        assert!((g - 1.0).abs() < 0.05, "watch printed n_z {g} g");
+    }
     assert!(model.wait().unwrap().success());
     let _ = pilot.wait();
     let _ = b.wait();
