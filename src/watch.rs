@@ -60,7 +60,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
     ));
     let t0 = Instant::now();
     let mut sum = WatchSummary::default();
-    let mut last: Option<u64> = None;
+    let mut frames = rotorlab_wire::FrameSequence::default();
     let mut next_print = f64::NEG_INFINITY;
     let mut latency = crate::stats::Histogram::default();
     loop {
@@ -76,13 +76,9 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
         let s = StateRecord::decode(&sample.payload().to_bytes()).context("state payload")?;
         // The bridge sends the last frame again flagged END (and a frozen
         // model repeats its frame): count and time each frame once.
-        let fresh = last.is_none_or(|f| s.frame > f);
+        let fresh = frames.fresh(s.frame);
         if fresh {
             latency.record_ns(rotorlab_wire::clock::monotonic_ns().saturating_sub(s.publish_ns));
-            if let Some(f) = last {
-                sum.gaps += s.frame - f - 1;
-            }
-            last = Some(s.frame);
             sum.states += 1;
         }
         if fresh && s.time_s >= next_print {
@@ -120,6 +116,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             break;
         }
     }
+    sum.gaps = frames.missing();
     sum.latency_p50_us = latency.quantile_us(0.5);
     sum.latency_p99_us = latency.quantile_us(0.99);
     Ok(sum)

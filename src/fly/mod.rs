@@ -449,10 +449,10 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
             bail!("the visual bridge failed ({st}); the recording may be incomplete");
         }
     }
-    if rec.missed_frames > 0 {
+    if rec.missed_frames() > 0 {
         bail!(
             "the recorder missed {} frames (its shared-memory buffer overflowed): the history is incomplete",
-            rec.missed_frames
+            rec.missed_frames()
         );
     }
     let h = health.unwrap_or_default();
@@ -462,7 +462,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         afap: a.afap,
         frames: h.frames_stepped,
         frames_recorded: rec.rows,
-        frames_missed_by_recorder: rec.missed_frames,
+        frames_missed_by_recorder: rec.missed_frames(),
         rotor_off_table_frames: rec.off_table_frames,
         overruns: h.overruns,
         pilot_loss_events: h.pilot_loss_events,

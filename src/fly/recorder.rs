@@ -7,7 +7,7 @@ use crate::stats::Histogram;
 use anyhow::{Context, Result};
 use rotorlab_wire::clock::monotonic_ns;
 use rotorlab_wire::types::flags;
-use rotorlab_wire::SimState;
+use rotorlab_wire::{FrameSequence, SimState};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -15,10 +15,10 @@ use std::path::Path;
 #[derive(Default)]
 pub struct Recorder {
     csv: Option<BufWriter<File>>,
-    last_frame: Option<u64>,
+    /// Each frame written once; the numbers never received are frames
+    /// the subscriber's buffer overflowed on.
+    frames: FrameSequence,
     pub rows: u64,
-    /// Frames the recorder never received (subscriber buffer overflowed).
-    pub missed_frames: u64,
     pub hop: Histogram,
     pub stick_to_state: Histogram,
     pub last: Option<SimState>,
@@ -60,12 +60,7 @@ impl Recorder {
         if s.has(flags::END) {
             self.ended = true;
         }
-        let fresh = self.last_frame.is_none_or(|f| s.frame > f);
-        if fresh {
-            if let Some(f) = self.last_frame {
-                self.missed_frames += s.frame - f - 1;
-            }
-            self.last_frame = Some(s.frame);
+        if self.frames.fresh(s.frame) {
             if let Some(w) = self.csv.as_mut() {
                 history::write_row(w, s)?;
             }
@@ -76,6 +71,11 @@ impl Recorder {
         }
         self.last = Some(*s);
         Ok(())
+    }
+
+    /// Frames the recorder never received (subscriber buffer overflowed).
+    pub fn missed_frames(&self) -> u64 {
+        self.frames.missing()
     }
 
     pub fn finish(&mut self) -> Result<()> {

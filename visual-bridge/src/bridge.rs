@@ -132,7 +132,7 @@ pub fn run(a: &BridgeArgs) -> Result<BridgeSummary> {
         None
     };
     let mut sum = BridgeSummary::default();
-    let mut last_frame: Option<u64> = None;
+    let mut frames = rotorlab_wire::FrameSequence::default();
     let mut last_seen = Instant::now();
     let mut seq = 0u64;
     'run: loop {
@@ -146,12 +146,9 @@ pub fn run(a: &BridgeArgs) -> Result<BridgeSummary> {
             got = true;
             // A frozen model repeats its frame, and the last frame comes
             // again flagged END: each frame is logged once.
-            let fresh = last_frame.is_none_or(|f| s.frame > f);
+            let fresh = frames.fresh(s.frame);
+            sum.dropped_frames = frames.missing();
             if fresh {
-                if let Some(f) = last_frame {
-                    sum.dropped_frames += s.frame - f - 1;
-                }
-                last_frame = Some(s.frame);
                 // Zenoh first: remote consumers should not wait for the
                 // recording.
                 if let Some(z) = &zenoh {
