@@ -79,7 +79,6 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
         let fresh = frames.fresh(s.frame);
         if fresh {
             latency.record_ns(rotorlab_wire::clock::monotonic_ns().saturating_sub(s.publish_ns));
-            sum.states += 1;
         }
         if fresh && s.time_s >= next_print {
             next_print = s.time_s + a.every;
@@ -116,6 +115,7 @@ pub fn run(a: &WatchArgs, out: &mut dyn FnMut(&str)) -> Result<WatchSummary> {
             break;
         }
     }
+    sum.states = frames.count();
     sum.gaps = frames.missing();
     sum.latency_p50_us = latency.quantile_us(0.5);
     sum.latency_p99_us = latency.quantile_us(0.99);

@@ -461,7 +461,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         lockstep,
         afap: a.afap,
         frames: h.frames_stepped,
-        frames_recorded: rec.rows,
+        frames_recorded: rec.rows(),
         frames_missed_by_recorder: rec.missed_frames(),
         rotor_off_table_frames: rec.off_table_frames,
         overruns: h.overruns,

@@ -18,7 +18,6 @@ pub struct Recorder {
     /// Each frame written once; the numbers never received are frames
     /// the subscriber's buffer overflowed on.
     frames: FrameSequence,
-    pub rows: u64,
     pub hop: Histogram,
     pub stick_to_state: Histogram,
     pub last: Option<SimState>,
@@ -64,13 +63,17 @@ impl Recorder {
             if let Some(w) = self.csv.as_mut() {
                 history::write_row(w, s)?;
             }
-            self.rows += 1;
             if s.has(flags::ROTOR_OFF_TABLE) {
                 self.off_table_frames += 1;
             }
         }
         self.last = Some(*s);
         Ok(())
+    }
+
+    /// Rows written: each distinct frame once.
+    pub fn rows(&self) -> u64 {
+        self.frames.count()
     }
 
     /// Frames the recorder never received (subscriber buffer overflowed).

@@ -147,7 +147,7 @@ pub fn run(a: &BridgeArgs) -> Result<BridgeSummary> {
             // A frozen model repeats its frame, and the last frame comes
             // again flagged END: each frame is logged once.
             let fresh = frames.fresh(s.frame);
-            sum.dropped_frames = frames.missing();
+            (sum.frames, sum.dropped_frames) = (frames.count(), frames.missing());
             if fresh {
                 // Zenoh first: remote consumers should not wait for the
                 // recording.
@@ -157,7 +157,6 @@ pub fn run(a: &BridgeArgs) -> Result<BridgeSummary> {
                 if let Some(sc) = scene.as_mut() {
                     sc.state(&s)?;
                 }
-                sum.frames += 1;
             }
             if s.has(flags::END) {
                 sum.ended_by = "the model finished".into();

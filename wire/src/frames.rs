@@ -10,6 +10,7 @@
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FrameSequence {
     last: Option<u64>,
+    fresh: u64,
     missing: u64,
 }
 
@@ -22,13 +23,20 @@ impl FrameSequence {
             Some(f) => {
                 self.missing += frame - f - 1;
                 self.last = Some(frame);
+                self.fresh += 1;
                 true
             }
             None => {
                 self.last = Some(frame);
+                self.fresh = 1;
                 true
             }
         }
+    }
+
+    /// Distinct frames seen.
+    pub fn count(&self) -> u64 {
+        self.fresh
     }
 
     /// The latest frame seen.
@@ -52,6 +60,7 @@ mod tests {
         let fresh: Vec<bool> = [3, 4, 4, 7, 6, 8, 8].iter().map(|&f| s.fresh(f)).collect();
         assert_eq!(fresh, [true, true, false, true, false, true, false]);
         assert_eq!(s.last(), Some(8));
+        assert_eq!(s.count(), 4);
         assert_eq!(s.missing(), 2, "5 and 6 were never seen in order");
     }
 }
