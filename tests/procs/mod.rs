@@ -5,6 +5,7 @@
 use rotorlab_wire::bus::Receiver;
 use rotorlab_wire::{Bus, SimState};
 use std::path::{Path, PathBuf};
+use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
 use std::time::{Duration, Instant};
 
 pub const BIN: &str = env!("CARGO_BIN_EXE_rotorlab");
@@ -27,6 +28,27 @@ pub fn rotorlab(args: &[&str]) -> std::process::Output {
         .current_dir(root())
         .output()
         .unwrap()
+}
+
+/// The machine's cores, as the tests of one binary share them. The harness
+/// runs a binary's tests in parallel, and on a 2-core machine three flights
+/// at once (each a model, a station and a bridge) leave a real-time model
+/// waiting tens of milliseconds for a core. A test that judges wall-clock
+/// timing holds the cores alone; every other process test holds them shared.
+static CORES: RwLock<()> = RwLock::new(());
+
+/// For a test whose assertions are about wall-clock time.
+pub fn cores_alone() -> RwLockWriteGuard<'static, ()> {
+    CORES
+        .write()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// For a process test that does not time anything.
+pub fn cores_shared() -> RwLockReadGuard<'static, ()> {
+    CORES
+        .read()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
 }
 
 /// A service prefix no other test (or run) uses.
