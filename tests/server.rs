@@ -261,6 +261,168 @@ fn issue4_pilot_crash_is_flagged_within_100_ms_and_a_new_station_resumes() {
     assert_no_leftovers(&p);
 }
 
+/// Stops or resumes a process (`-STOP`, `-CONT`): a station that hangs
+/// instead of crashing.
+fn signal(child: &Child, sig: &str) {
+    let ok = Command::new("kill")
+        .args([sig, &child.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "kill {sig} {} failed", child.id());
+}
+
+/// The last state received over `d`.
+fn latest(watch: &Watch, d: Duration) -> SimState {
+    *watch.over(d).last().expect("no state received")
+}
+
+/// A station hung for `hang`, and every state published meanwhile and for
+/// `after` once it resumes.
+fn hang(watch: &Watch, station: &Child, hang: Duration, after: Duration) -> Vec<SimState> {
+    signal(station, "-STOP");
+    let mut seen = watch.over(hang);
+    signal(station, "-CONT");
+    seen.extend(watch.over(after));
+    seen
+}
+
+/// Model time spanned by `states` (s), from their frame numbers.
+fn span_s(states: &[SimState]) -> f64 {
+    let (a, b) = (states.first().unwrap(), states.last().unwrap());
+    (b.frame - a.frame) as f64 * b.dt_s
+}
+
+#[test]
+fn issue4_a_hung_pilot_station_is_ridden_out_or_flagged_and_the_model_keeps_time() {
+    let _cores = cores_alone();
+    for mode in ["real time", "lock-step"] {
+        let p = prefix(&format!("pilot-hang-{}", &mode[..4]));
+        let watch = Watch::new(&p);
+        let mut args = vec![
+            "serve",
+            "--prefix",
+            &p,
+            "--duration",
+            "6",
+            "--wait-subscribers",
+            "2",
+        ];
+        if mode == "lock-step" {
+            args.push("--lockstep");
+        }
+        let mut model = spawn(&args);
+        let mut station = spawn(&["pilot", "--prefix", &p, "--hold=0.25,0,0,0"]);
+        watch
+            .until(Duration::from_secs(10), |s| s.pilot_in[0] == 0.25)
+            .expect("the station never took control");
+        let before = latest(&watch, Duration::from_millis(200));
+
+        // Hung for less than the pilot timeout (100 ms): in real time the
+        // frames it misses fly the held input and count it late; lock-step
+        // waits for it. Either way the link stays up.
+        let short = hang(
+            &watch,
+            &station,
+            Duration::from_millis(30),
+            Duration::from_millis(300),
+        );
+        let end = *short.last().unwrap();
+        assert!(
+            short.iter().all(|s| !s.has(flags::PILOT_LOST)),
+            "{mode}: a 30 ms hang was taken for pilot loss"
+        );
+        assert_eq!(end.pilot_loss_events, 0, "{mode}");
+        assert!(
+            end.input_seq > before.input_seq,
+            "{mode}: the station never resumed"
+        );
+        let late = end.late_inputs - before.late_inputs;
+        eprintln!("{mode}: a 30 ms hang left {late} inputs late");
+        if mode == "real time" {
+            assert!(
+                late >= 1,
+                "real time: no input was late through a 30 ms hang"
+            );
+        } else {
+            assert_eq!(late, 0, "lock-step waits for every input");
+        }
+
+        // Hung for 500 ms: loss is flagged no later than the timeout after
+        // the last input, the held input flies on, and the model keeps
+        // stepping in real time; when the station resumes it takes over.
+        let long = hang(
+            &watch,
+            &station,
+            Duration::from_millis(500),
+            Duration::from_millis(500),
+        );
+        let lost = long
+            .iter()
+            .find(|s| s.has(flags::PILOT_LOST))
+            .unwrap_or_else(|| panic!("{mode}: a 500 ms hang was never flagged"));
+        // The first state to carry the last input before the loss.
+        let last_input = long
+            .iter()
+            .take_while(|s| !s.has(flags::PILOT_LOST))
+            .fold(None::<&SimState>, |l, s| match l {
+                Some(l) if s.input_seq <= l.input_seq => Some(l),
+                _ => Some(s),
+            })
+            .expect("no state before the loss");
+        // In real time the model's frames run on with the wall clock; in
+        // lock-step the model first waits out the timeout at one frame, so
+        // there the wall clock is the measure: from the station's sample of
+        // its last input to the publication of the first state flagged.
+        let dt_ms = lost.dt_s * 1e3;
+        let flagged_model_ms = (lost.frame - last_input.frame) as f64 * dt_ms;
+        let flagged_wall_ms = (lost.publish_ns - last_input.input_sample_ns) as f64 * 1e-6;
+        let hung: Vec<SimState> = long
+            .iter()
+            .copied()
+            .filter(|s| s.has(flags::PILOT_LOST))
+            .collect();
+        let stepped = span_s(&hung);
+        eprintln!(
+            "{mode}: loss flagged {flagged_model_ms:.1} ms of model time, {flagged_wall_ms:.1} ms of wall time after the last input; {stepped:.3} s of model time flown while lost"
+        );
+        // The timeout is 100 ms, counted on the model's clock from the frame
+        // at which it took the last input, which is at most a frame after the
+        // station sent it: so from the station's sample, the flag comes
+        // between a frame before the timeout and a frame after it (plus this
+        // machine's scheduling).
+        if mode == "real time" {
+            assert!(
+                flagged_model_ms <= 100.0,
+                "real time: flagged {flagged_model_ms} ms after the last input"
+            );
+        }
+        assert!(
+            (100.0 - dt_ms..100.0 + dt_ms + 30.0).contains(&flagged_wall_ms),
+            "{mode}: flagged {flagged_wall_ms} ms (wall) after the last input's sample"
+        );
+        assert_eq!(lost.pilot_loss_events, 1, "{mode}");
+        assert_eq!(
+            lost.pilot_in[0], 0.25,
+            "{mode}: the last valid input is held"
+        );
+        assert!(
+            stepped > 0.3,
+            "{mode}: the model flew only {stepped} s in a 0.5 s hang"
+        );
+        let back = long
+            .iter()
+            .rev()
+            .find(|s| !s.has(flags::PILOT_LOST) && s.input_seq > lost.input_seq)
+            .unwrap_or_else(|| panic!("{mode}: the station never took over again"));
+        assert_eq!(back.pilot_loss_events, 1, "{mode}");
+        assert!(model.wait().unwrap().success(), "{mode}: the model failed");
+        let _ = station.wait();
+        drop(watch);
+        assert_no_leftovers(&p);
+    }
+}
+
 #[test]
 fn issue4_after_kill_9_of_the_model_the_next_fly_starts_cleanly() {
     let _cores = cores_shared();

@@ -4,10 +4,16 @@
 //! arrived for `timeout` (default 100 ms), the link is *lost*: the model
 //! flags it in every state, counts one loss event, holds the last valid
 //! input and keeps flying (in lock-step it stops waiting and paces itself
-//! in real time). Loss is only seen at frame boundaries, so it is declared
-//! on the last frame that starts before the timeout runs out: the flag is
-//! published no later than `timeout` after the last input. The first valid input after that restores the link; in
-//! lock-step the model waits for the pilot again from the next frame.
+//! in real time). Silence is counted on the model's clock from the frame
+//! boundary at which it took the last input (inputs are drained there, so
+//! that is at most a frame after the station sent it). Loss is only seen at
+//! frame boundaries, so it is declared on the last frame that starts before
+//! the timeout runs out: the flag is published no later than `timeout`
+//! after the model took the last input, and between a frame before and a
+//! frame after `timeout` counted from the station's send (measured by
+//! `tests/server.rs`, the hung-station test). The first valid input after
+//! that restores the link; in lock-step the model waits for the pilot again
+//! from the next frame.
 
 use sim_core::Stick;
 
