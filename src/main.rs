@@ -273,6 +273,9 @@ fn main() -> Result<()> {
             if let Some(w) = &s.off_table_warning {
                 eprintln!("serve: warning: {w}");
             }
+            if let Some(d) = &s.diverged {
+                anyhow::bail!("the run ended {d} (--end-on-diverge)");
+            }
         }
         Command::Bridge(a) => {
             let s = visual_bridge::run(&a)?;

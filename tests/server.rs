@@ -613,3 +613,112 @@ fn issue4_commands_freeze_run_save_restore_reset_and_quit() {
     drop(bus);
     assert_no_leftovers(&p);
 }
+
+#[test]
+fn issue4_a_diverging_unattended_flight_ends_with_an_error_and_keeps_what_was_flown() {
+    let _cores = cores_shared();
+    // 4 in of aft stick held from the 115 kt trim: a blade reaches its lag
+    // stop after about 3.5 s, long before the 8 s the flight asks for.
+    let t = "diverge";
+    let stick = "0,4,0,0";
+    let (csv, json) = (tmp(t, "fly.csv"), tmp(t, "fly.json"));
+    let p = prefix(t);
+    // Held instead of ended, the flight would never reach its 8 s.
+    let limit = Duration::from_secs(20);
+    let out = procs::rotorlab_within(
+        &[
+            "fly",
+            "--prefix",
+            &p,
+            "--pilot",
+            "hold",
+            stick,
+            "--duration",
+            "8",
+            "--afap",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--summary-json",
+            json.to_str().unwrap(),
+            "--input-log",
+            tmp(t, "inputs.csv").to_str().unwrap(),
+            "--rerun",
+            "off",
+        ],
+        limit,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "a diverged flight succeeded:\n{err}");
+    assert!(
+        err.contains("lag") && err.contains("exceeds"),
+        "no reason given:\n{err}"
+    );
+    assert!(err.contains("what was flown is kept"), "{err}");
+    assert_no_leftovers(&p);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let at = summary["diverged_at_s"].as_f64().expect("no diverged_at_s");
+    assert!((3.0..4.0).contains(&at), "diverged at {at} s");
+    // Everything up to the last good state, as the in-process run has it.
+    let flown = std::fs::read(&csv).unwrap();
+    let sim_csv = tmp(t, "sim.csv");
+    let o = procs::rotorlab(&[
+        "sim",
+        "--stick",
+        stick,
+        "--duration",
+        "8",
+        "--csv",
+        sim_csv.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success(), "sim did not stop at the divergence");
+    assert_eq!(rows(&flown) as u64, summary["frames"].as_u64().unwrap() + 1);
+    assert!(
+        flown == std::fs::read(&sim_csv).unwrap(),
+        "the flight's history differs from `rotorlab sim`'s up to the divergence"
+    );
+}
+
+#[test]
+fn issue4_an_attended_model_holds_a_diverged_state_until_reset() {
+    let _cores = cores_shared();
+    use rotorlab_wire::{CommandKind, SimCommand};
+    let p = prefix("diverge-held");
+    let watch = Watch::new(&p);
+    let bus = Bus::open(&p, "test-commander").unwrap();
+    let tx = bus.command_sender().unwrap();
+    // No --end-on-diverge: a pilot or an instructor is there to reset.
+    let mut model = spawn(&[
+        "serve",
+        "--prefix",
+        &p,
+        "--lockstep",
+        "--afap",
+        "--wait-subscribers",
+        "2",
+    ]);
+    let mut station = spawn(&["pilot", "--prefix", &p, "--hold=0,4,0,0"]);
+    let long = Duration::from_secs(20);
+    let (d, _) = watch
+        .until(long, |s| s.has(flags::DIVERGED))
+        .expect("the model never diverged");
+    assert!(d.has(flags::FROZEN));
+    std::thread::sleep(Duration::from_millis(200));
+    let (e, _) = watch.until(long, |s| s.has(flags::DIVERGED)).unwrap();
+    assert_eq!(d.time_s, e.time_s, "a diverged model stepped on");
+    let mut c = SimCommand::new(CommandKind::Reset);
+    c.speed_kt = 115.0;
+    c.altitude_ft = f64::NAN;
+    tx.send(c).unwrap();
+    let (r, _) = watch
+        .until(long, |s| s.epoch == 1)
+        .expect("reset never took");
+    assert!(!r.has(flags::DIVERGED) && !r.has(flags::FROZEN));
+    tx.send(SimCommand::new(CommandKind::Quit)).unwrap();
+    assert!(model.wait().unwrap().success());
+    let _ = station.wait();
+    drop(watch);
+    drop(tx);
+    drop(bus);
+    assert_no_leftovers(&p);
+}

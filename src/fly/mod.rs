@@ -212,6 +212,27 @@ pub struct FlySummary {
     /// The Rerun recording written, if any.
     pub recording: Option<PathBuf>,
     pub final_state: Option<FinalState>,
+    /// Sim time of the last good state when the model diverged and ended
+    /// the flight (`None`: it did not).
+    pub diverged_at_s: Option<f64>,
+}
+
+/// The files a flight writes, for people.
+fn kept(a: &FlyArgs) -> Vec<String> {
+    let mut v = Vec::new();
+    if let Some(c) = &a.csv {
+        v.push(format!("history {}", c.display()));
+    }
+    v.push(format!("pilot input log {}", a.input_log.display()));
+    if let [m, f] = a.rerun.as_slice() {
+        if m == "save" {
+            v.push(format!("recording {f}"));
+        }
+    }
+    if let Some(j) = &a.summary_json {
+        v.push(format!("summary {}", j.display()));
+    }
+    v
 }
 
 fn fresh_prefix() -> String {
@@ -335,6 +356,12 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     if lockstep {
         serve_args.push("--lockstep".into());
     }
+    // Nobody is at the controls of a script, a replay or a held stick to
+    // reset a diverged model, and the flight could never reach its end.
+    let unattended = !matches!(pilot, Pilot::Joystick(_));
+    if unattended {
+        serve_args.push("--end-on-diverge".into());
+    }
     if a.afap {
         serve_args.push("--afap".into());
     }
@@ -438,7 +465,10 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     // The bridge flushes its recording after the last frame.
     let bridge_status = bridge.as_mut().map(|b| reap(b, Duration::from_secs(60)));
     outcome?;
-    if model_status.is_some_and(|s| !s.success()) {
+    // A diverged model ends an unattended flight on purpose (and exits
+    // with an error, having published everything up to it).
+    let diverged = rec.last.as_ref().filter(|s| s.has(flags::DIVERGED));
+    if diverged.is_none() && model_status.is_some_and(|s| !s.success()) {
         bail!(
             "the model process failed ({})",
             model_status.map_or("killed".into(), |s| s.to_string())
@@ -491,9 +521,18 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
             _ => None,
         },
         final_state: rec.last.as_ref().map(FinalState::of),
+        diverged_at_s: diverged.map(|s| s.time_s),
     };
     if let Some(path) = &a.summary_json {
         write_json(path, &summary)?;
+    }
+    if let Some(s) = diverged {
+        bail!(
+            "the model diverged after t = {:.3} s (frame {}, its last good state; the reason is above) and the flight ended there; what was flown is kept: {}",
+            s.time_s,
+            s.frame,
+            kept(a).join(", ")
+        );
     }
     Ok(summary)
 }

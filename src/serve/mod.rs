@@ -58,6 +58,13 @@ pub struct ServeArgs {
     /// Stop after this much sim time (s); default: run until quit.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// End the run when the state diverges (publish the last good state
+    /// flagged DIVERGED, then END) instead of holding it for a reset or
+    /// restore. For unattended flights: a script, a replay, a regression
+    /// test, where nobody is there to reset and the run could never reach
+    /// its duration.
+    #[arg(long)]
+    pub end_on_diverge: bool,
     /// Declare pilot loss after this long without input (ms).
     #[arg(long, default_value_t = 100.0)]
     pub pilot_timeout_ms: f64,
@@ -92,6 +99,8 @@ pub struct ServeSummary {
     /// people (`None` when every frame was inside).
     pub off_table: sim_core::OffTableTally,
     pub off_table_warning: Option<String>,
+    /// Why the run ended early, when `--end-on-diverge` ended it.
+    pub diverged: Option<String>,
 }
 
 /// The model and everything the loop keeps about it.
@@ -386,6 +395,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     let mut sim_s = 0.0;
     let mut last_health = t_start;
     let mut was_lost = false;
+    let mut diverged = None;
     rt.off_table
         .record(rt.model.time(), rt.model.off_table(&rt.model.last_input()));
     rt.publish(&states, 0)?;
@@ -458,11 +468,19 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
                 }
                 Err(e) => {
                     rt.diverged = true;
-                    eprintln!("serve: frame {}: {e}; holding the last good state (reset or restore to go on)", rt.frame);
+                    if a.end_on_diverge {
+                        eprintln!("serve: frame {}: {e}; ending the run", rt.frame);
+                        diverged = Some(format!("at frame {}: {e}", rt.frame));
+                    } else {
+                        eprintln!("serve: frame {}: {e}; holding the last good state (reset or restore to go on)", rt.frame);
+                    }
                 }
             }
         }
         rt.publish(&states, 0)?;
+        if diverged.is_some() {
+            break 'run;
+        }
         let end = clock.now_ns();
         timing.frame.record_ns(end - work);
         if let Some(t) = tick {
@@ -498,5 +516,6 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
             .off_table
             .warning(rt.model.params().rotor_model.table_axes()),
         off_table: rt.off_table,
+        diverged,
     })
 }

@@ -30,6 +30,37 @@ pub fn rotorlab(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Run the `rotorlab` binary and wait up to `limit` for it; a run that
+/// outlives it is killed, with every process it started (its own process
+/// group), and fails the test: a hang is a failure too, not a stuck CI.
+pub fn rotorlab_within(args: &[&str], limit: Duration) -> std::process::Output {
+    use std::os::unix::process::CommandExt;
+    let mut child = std::process::Command::new(BIN)
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > limit {
+            let group = format!("-{}", child.id());
+            let _ = std::process::Command::new("kill")
+                .args(["-KILL", "--", &group])
+                .status();
+            let out = child.wait_with_output().unwrap();
+            panic!(
+                "rotorlab {args:?} still ran after {limit:?}:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
 /// The machine's cores, as the tests of one binary share them. The harness
 /// runs a binary's tests in parallel, and on a 2-core machine three flights
 /// at once (each a model, a station and a bridge) leave a real-time model
