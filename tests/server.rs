@@ -4,10 +4,10 @@
 
 use rotorlab_wire::bus::any_service_exists;
 use rotorlab_wire::types::flags;
-use rotorlab_wire::{Bus, ServiceNames, SimState};
+use rotorlab_wire::{ServiceNames, SimState};
 
 mod procs;
-use procs::{cores_alone, cores_shared, prefix, root, tmp, Watch, BIN};
+use procs::{cores_alone, cores_shared, prefix, root, tmp, Commander, Watch, BIN};
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -562,16 +562,9 @@ fn issue4_commands_freeze_run_save_restore_reset_and_quit() {
     use rotorlab_wire::{CommandKind, SimCommand};
     let p = prefix("commands");
     let watch = Watch::new(&p);
-    let bus = Bus::open(&p, "test-commander").unwrap();
-    let tx = bus.command_sender().unwrap();
+    let commander = Commander::new(&p);
     let mut model = spawn(&["serve", "--prefix", &p, "--wait-subscribers", "1"]);
-    let send = |k: CommandKind, slot: u32, kt: f64| {
-        let mut c = SimCommand::new(k);
-        c.slot = slot;
-        c.speed_kt = kt;
-        c.altitude_ft = f64::NAN; // keep the config's altitude
-        tx.send(c).unwrap();
-    };
+    let send = |k: CommandKind, slot: u32, kt: f64| commander.send(k, slot, kt);
     let long = Duration::from_secs(10);
     let (s, _) = watch.until(long, |s| s.frame >= 20).unwrap();
     send(CommandKind::Save, 1, 0.0);
@@ -599,18 +592,16 @@ fn issue4_commands_freeze_run_save_restore_reset_and_quit() {
     let (z, _) = watch.until(long, |s| s.epoch == 2).unwrap();
     let kt = z.airspeed_fps / sim_core::trim::KT_TO_FPS;
     assert!((kt - 60.0).abs() < 0.5, "reset to {kt} kt");
-    tx.send(SimCommand {
+    commander.raw(SimCommand {
         kind: 99,
         ..SimCommand::new(CommandKind::Run)
-    })
-    .unwrap();
+    });
     send(CommandKind::Quit, 0, 0.0);
     let (end, _) = watch.until(long, |s| s.has(flags::END)).unwrap();
     assert_eq!(end.epoch, 2);
     assert!(model.wait().unwrap().success());
     drop(watch);
-    drop(tx);
-    drop(bus);
+    drop(commander);
     assert_no_leftovers(&p);
 }
 
@@ -682,11 +673,10 @@ fn issue4_a_diverging_unattended_flight_ends_with_an_error_and_keeps_what_was_fl
 #[test]
 fn issue4_an_attended_model_holds_a_diverged_state_until_reset() {
     let _cores = cores_shared();
-    use rotorlab_wire::{CommandKind, SimCommand};
+    use rotorlab_wire::CommandKind;
     let p = prefix("diverge-held");
     let watch = Watch::new(&p);
-    let bus = Bus::open(&p, "test-commander").unwrap();
-    let tx = bus.command_sender().unwrap();
+    let commander = Commander::new(&p);
     // No --end-on-diverge: a pilot or an instructor is there to reset.
     let mut model = spawn(&[
         "serve",
@@ -706,19 +696,15 @@ fn issue4_an_attended_model_holds_a_diverged_state_until_reset() {
     std::thread::sleep(Duration::from_millis(200));
     let (e, _) = watch.until(long, |s| s.has(flags::DIVERGED)).unwrap();
     assert_eq!(d.time_s, e.time_s, "a diverged model stepped on");
-    let mut c = SimCommand::new(CommandKind::Reset);
-    c.speed_kt = 115.0;
-    c.altitude_ft = f64::NAN;
-    tx.send(c).unwrap();
+    commander.send(CommandKind::Reset, 0, 115.0);
     let (r, _) = watch
         .until(long, |s| s.epoch == 1)
         .expect("reset never took");
     assert!(!r.has(flags::DIVERGED) && !r.has(flags::FROZEN));
-    tx.send(SimCommand::new(CommandKind::Quit)).unwrap();
+    commander.send(CommandKind::Quit, 0, 0.0);
     assert!(model.wait().unwrap().success());
     let _ = station.wait();
     drop(watch);
-    drop(tx);
-    drop(bus);
+    drop(commander);
     assert_no_leftovers(&p);
 }

@@ -2,8 +2,8 @@
 //! per-test paths and prefixes, and a state subscriber in the test process.
 #![allow(dead_code)] // each test file uses its own subset
 
-use rotorlab_wire::bus::Receiver;
-use rotorlab_wire::{Bus, SimState};
+use rotorlab_wire::bus::{Receiver, Sender};
+use rotorlab_wire::{Bus, CommandKind, SimCommand, SimState};
 use std::path::{Path, PathBuf};
 use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
 use std::time::{Duration, Instant};
@@ -140,5 +140,34 @@ impl Watch {
             self.rx.wait(Duration::from_millis(5)).unwrap();
         }
         v
+    }
+}
+
+/// A command port to the model on a prefix, as an instructor station has.
+pub struct Commander {
+    _bus: Bus,
+    tx: Sender<SimCommand>,
+}
+
+impl Commander {
+    pub fn new(prefix: &str) -> Commander {
+        let bus = Bus::open(prefix, "test-commander").unwrap();
+        let tx = bus.command_sender().unwrap();
+        Commander { _bus: bus, tx }
+    }
+
+    /// `kind` with its snapshot slot and reset speed (kt); the altitude
+    /// is left to the config.
+    pub fn send(&self, kind: CommandKind, slot: u32, speed_kt: f64) {
+        let mut c = SimCommand::new(kind);
+        c.slot = slot;
+        c.speed_kt = speed_kt;
+        c.altitude_ft = f64::NAN;
+        self.raw(c);
+    }
+
+    /// A command as given, unknown kinds included.
+    pub fn raw(&self, c: SimCommand) {
+        self.tx.send(c).unwrap();
     }
 }
