@@ -708,3 +708,56 @@ fn issue4_an_attended_model_holds_a_diverged_state_until_reset() {
     drop(commander);
     assert_no_leftovers(&p);
 }
+
+#[test]
+fn issue4_a_station_that_could_not_start_is_refused_before_any_process_does() {
+    let _cores = cores_shared();
+    let t = "bad-station";
+    let joystick_reason = if cfg!(feature = "joystick") {
+        "nope.toml"
+    } else {
+        "no joystick support"
+    };
+    let cases: [(&[&str], &str); 5] = [
+        (&["hold", "abc"], "invalid value 'abc'"),
+        (&["hold", "1,2"], "four values"),
+        (&["script", "nope.toml"], "nope.toml"),
+        (&["replay", "nope.csv"], "cannot read nope.csv"),
+        (&["joystick", "nope.toml"], joystick_reason),
+    ];
+    for (k, (pilot, reason)) in cases.iter().enumerate() {
+        let csv = tmp(t, &format!("{k}.csv"));
+        let log = tmp(t, &format!("{k}-inputs.csv"));
+        let p = prefix(&format!("{t}-{k}"));
+        let mut args = vec!["fly", "--prefix", &p, "--pilot"];
+        args.extend_from_slice(pilot);
+        args.extend_from_slice(&[
+            "--duration",
+            "1",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--input-log",
+            log.to_str().unwrap(),
+            "--rerun",
+            "off",
+        ]);
+        // Before, a station that exited at once left the model flying
+        // until Ctrl-C.
+        let out = procs::rotorlab_within(&args, Duration::from_secs(10));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "--pilot {pilot:?} flew:\n{err}");
+        assert!(
+            err.contains("--pilot") && err.contains(reason),
+            "--pilot {pilot:?}: no reason `{reason}` in:\n{err}"
+        );
+        assert!(
+            !err.contains("flying on prefix"),
+            "--pilot {pilot:?} started:\n{err}"
+        );
+        assert!(
+            !csv.exists() && !log.exists(),
+            "--pilot {pilot:?} wrote files"
+        );
+        assert_no_leftovers(&p);
+    }
+}

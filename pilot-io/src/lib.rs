@@ -12,4 +12,4 @@ pub mod source;
 pub mod station;
 
 pub use source::{SourceError, StickSource};
-pub use station::{run, StationArgs, StationSummary};
+pub use station::{check, run, StationArgs, StationSummary};

@@ -106,6 +106,25 @@ pub fn source_of(a: &StationArgs) -> Result<Box<dyn StickSource>> {
     bail!("choose a stick source: --script FILE, --replay FILE, --hold lat,lon,col,ped or --joystick PROFILE")
 }
 
+/// Check the source the arguments ask for without opening a device: what
+/// a launcher runs before it starts any process, so that a bad file, stick
+/// or build is refused with its reason instead of by a station that exits
+/// at once while the model flies on.
+pub fn check(a: &StationArgs) -> Result<()> {
+    if let Some(p) = &a.joystick {
+        if !cfg!(feature = "joystick") {
+            bail!("{NO_JOYSTICK}");
+        }
+        crate::joystick::profile::Profile::load(p)?;
+        return Ok(());
+    }
+    source_of(a).map(drop)
+}
+
+/// Why a build without the `joystick` feature cannot fly one.
+const NO_JOYSTICK: &str = "this build has no joystick support: rebuild with \
+     `--features joystick` (needs libudev-dev), or fly a script";
+
 #[cfg(feature = "joystick")]
 fn joystick_source(profile: &std::path::Path) -> Result<Box<dyn StickSource>> {
     let p = crate::joystick::profile::Profile::load(profile)?;
@@ -114,10 +133,7 @@ fn joystick_source(profile: &std::path::Path) -> Result<Box<dyn StickSource>> {
 
 #[cfg(not(feature = "joystick"))]
 fn joystick_source(_: &std::path::Path) -> Result<Box<dyn StickSource>> {
-    bail!(
-        "this build has no joystick support: rebuild with `--features joystick` \
-         (needs libudev-dev), or fly a script with --script"
-    )
+    bail!("{NO_JOYSTICK}")
 }
 
 /// Run the station until the model's last frame, a signal, or `give_up_after`.

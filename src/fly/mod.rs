@@ -269,13 +269,28 @@ fn duration_of(a: &FlyArgs, pilot: &Pilot, dt: f64) -> Result<Option<f64>> {
             let log = rotorlab_wire::input_log::InputLog::load(f)?;
             log.last_frame().map(|n| (n + 1) as f64 * dt)
         }
-        Pilot::Joystick(f) => {
-            // Refuse a bad profile here, before any process starts.
-            pilot_io::joystick::profile::Profile::load(f)?;
-            None
-        }
-        Pilot::Hold(_) => None,
+        Pilot::Joystick(_) | Pilot::Hold(_) => None,
     })
+}
+
+/// Refuse a station that could not start, here, before any process does:
+/// its arguments as the station would parse them, and its source (file,
+/// stick, joystick build and profile) as it would load it.
+fn check_station(args: &[String]) -> Result<()> {
+    let parsed = <pilot_io::StationArgs as clap::Parser>::try_parse_from(
+        std::iter::once("rotorlab pilot".to_string()).chain(args.iter().skip(1).cloned()),
+    )
+    .map_err(|e| anyhow::anyhow!("--pilot: {}", first_line(&e.to_string())))?;
+    pilot_io::check(&parsed).map_err(|e| anyhow::anyhow!("--pilot: {e:#}"))
+}
+
+/// The first line of a clap message (the rest is usage).
+fn first_line(s: &str) -> String {
+    s.lines()
+        .next()
+        .unwrap_or(s)
+        .trim_start_matches("error: ")
+        .to_string()
 }
 
 fn ended(c: &mut Child) -> Option<ExitStatus> {
@@ -304,6 +319,10 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     let duration = duration_of(a, &pilot, p.dt())?;
     let lockstep = a.lockstep || a.afap;
     let prefix = a.prefix.clone().unwrap_or_else(fresh_prefix);
+    let mut station_args = vec!["pilot".into(), "--prefix".into(), prefix.clone()];
+    station_args.extend(pilot.station_args());
+    station_args.push(format!("--spin-us={}", a.spin_us));
+    check_station(&station_args)?;
     // The recorder subscribes before the model exists, and the model waits
     // for it and the station: nobody misses frame 0.
     let bus = Bus::open(&prefix, "rotorlab-fly")?;
@@ -311,10 +330,6 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     let health_rx = bus.health_receiver()?;
     let commands = bus.command_sender()?;
     let mut rec = Recorder::new(a.csv.as_deref())?;
-
-    let mut station_args = vec!["pilot".into(), "--prefix".into(), prefix.clone()];
-    station_args.extend(pilot.station_args());
-    station_args.push(format!("--spin-us={}", a.spin_us));
     let mut station = spawn(&station_args, "pilot station")?;
 
     let bridge_args = bridge_args(a, &prefix);

@@ -20,10 +20,12 @@ pub const HEADER: &str = "frame,time_s,lat_in,lon_in,col_in,ped_in";
 
 #[derive(Debug, Error)]
 pub enum InputLogError {
-    #[error("cannot read {path}: {source}")]
+    /// The reason is in the message, not a `source` as well: printed as a
+    /// chain it would say it twice.
+    #[error("cannot read {path}: {cause}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     #[error("{path}: not a rotorlab input log (the first line must be `{MAGIC}`)")]
     NotALog { path: PathBuf },
@@ -51,9 +53,9 @@ pub struct InputLog {
 
 impl InputLog {
     pub fn load(path: &Path) -> Result<InputLog, InputLogError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputLogError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| InputLogError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         InputLog::parse(&text, path)
     }
