@@ -761,3 +761,43 @@ fn issue4_a_station_that_could_not_start_is_refused_before_any_process_does() {
         assert_no_leftovers(&p);
     }
 }
+
+#[test]
+fn issue4_a_second_model_on_a_prefix_is_refused_and_the_first_flies_on() {
+    let _cores = cores_shared();
+    let p = prefix("second-model");
+    let watch = Watch::new(&p);
+    let mut first = spawn(&[
+        "serve",
+        "--prefix",
+        &p,
+        "--duration",
+        "3",
+        "--wait-subscribers",
+        "1",
+    ]);
+    watch
+        .until(Duration::from_secs(10), |s| s.frame > 10)
+        .expect("the first model never ran");
+    let second: [&[&str]; 2] = [
+        &["serve", "--prefix", &p, "--duration", "1"],
+        &["fly", "--prefix", &p, "--duration", "1", "--rerun", "off"],
+    ];
+    for args in second {
+        let cmd = args[0];
+        let out = procs::rotorlab_within(args, Duration::from_secs(10));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "a second {cmd} ran on {p}:\n{err}");
+        assert!(err.contains("already has a model"), "{cmd}: {err}");
+        assert!(!err.contains("flying on prefix"), "{cmd} started:\n{err}");
+    }
+    // The first one's frames went on, one model's, one after the other.
+    let seen = watch.over(Duration::from_millis(300));
+    assert!(
+        seen.windows(2).all(|w| w[1].frame == w[0].frame + 1),
+        "frames interleaved or missing"
+    );
+    assert!(first.wait().unwrap().success());
+    drop(watch);
+    assert_no_leftovers(&p);
+}

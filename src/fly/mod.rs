@@ -327,6 +327,11 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     // for it and the station: nobody misses frame 0.
     let bus = Bus::open(&prefix, "rotorlab-fly")?;
     let states = bus.state_receiver(2048)?;
+    if states.publishers() > 0 {
+        bail!(
+            "prefix `{prefix}` already has a model: another `rotorlab serve` or `fly` is running on it; stop it or choose another --prefix"
+        );
+    }
     let health_rx = bus.health_receiver()?;
     let commands = bus.command_sender()?;
     let mut rec = Recorder::new(a.csv.as_deref())?;

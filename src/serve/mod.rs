@@ -336,6 +336,14 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         );
     }
     let states = bus.state_sender()?;
+    // Two models on one prefix would interleave their states in every
+    // subscriber. (Dead ones were cleaned up when the bus opened.)
+    if states.publishers() > 1 {
+        bail!(
+            "prefix `{}` already has a model: another `rotorlab serve` or `fly` is running on it; stop it or choose another --prefix",
+            a.prefix
+        );
+    }
     let health_tx = bus.health_sender()?;
     let inputs = bus.input_receiver()?;
     let commands = bus.command_receiver()?;

@@ -287,6 +287,12 @@ impl Bus {
 }
 
 impl<T: Debug + ZeroCopySend + Copy + 'static> Sender<T> {
+    /// Publishers connected to this stream now, this one included: more
+    /// than one on the state stream means a second model on the prefix.
+    pub fn publishers(&self) -> usize {
+        self.factory.dynamic_config().number_of_publishers()
+    }
+
     /// Publish `value` into shared memory and wake the receivers.
     pub fn send(&self, value: T) -> Result<(), BusError> {
         let send_err = |reason: String| BusError::Send {
