@@ -217,6 +217,14 @@ pub struct FlySummary {
     pub diverged_at_s: Option<f64>,
 }
 
+/// The Rerun recording a flight writes (`--rerun save FILE`), if any.
+fn recording_of(a: &FlyArgs) -> Option<PathBuf> {
+    match a.rerun.as_slice() {
+        [m, f] if m == "save" => Some(PathBuf::from(f)),
+        _ => None,
+    }
+}
+
 /// The files a flight writes, for people.
 fn kept(a: &FlyArgs) -> Vec<String> {
     let mut v = Vec::new();
@@ -224,10 +232,8 @@ fn kept(a: &FlyArgs) -> Vec<String> {
         v.push(format!("history {}", c.display()));
     }
     v.push(format!("pilot input log {}", a.input_log.display()));
-    if let [m, f] = a.rerun.as_slice() {
-        if m == "save" {
-            v.push(format!("recording {f}"));
-        }
+    if let Some(f) = recording_of(a) {
+        v.push(format!("recording {}", f.display()));
     }
     if let Some(j) = &a.summary_json {
         v.push(format!("summary {}", j.display()));
@@ -328,9 +334,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
     let bus = Bus::open(&prefix, "rotorlab-fly")?;
     let states = bus.state_receiver(2048)?;
     if states.publishers() > 0 {
-        bail!(
-            "prefix `{prefix}` already has a model: another `rotorlab serve` or `fly` is running on it; stop it or choose another --prefix"
-        );
+        return Err(crate::serve::prefix_taken(&prefix));
     }
     let health_rx = bus.health_receiver()?;
     let commands = bus.command_sender()?;
@@ -536,10 +540,7 @@ pub fn run(a: &FlyArgs, progress: &mut dyn FnMut(&str)) -> Result<FlySummary> {
         realtime_factor: h.realtime_factor,
         wall_s: t0.elapsed().as_secs_f64(),
         input_log: a.input_log.clone(),
-        recording: match a.rerun.as_slice() {
-            [m, f] if m == "save" => Some(PathBuf::from(f)),
-            _ => None,
-        },
+        recording: recording_of(a),
         final_state: rec.last.as_ref().map(FinalState::of),
         diverged_at_s: diverged.map(|s| s.time_s),
     };

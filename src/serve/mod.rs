@@ -310,6 +310,13 @@ fn validate(a: &ServeArgs) -> Result<()> {
     Ok(())
 }
 
+/// Why a model cannot start on `prefix`: one already publishes there.
+pub fn prefix_taken(prefix: &str) -> anyhow::Error {
+    anyhow::anyhow!(
+        "prefix `{prefix}` already has a model: another `rotorlab serve` or `fly` is running on it; stop it or choose another --prefix"
+    )
+}
+
 /// Run the model process until its duration, a quit command or a signal.
 pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     validate(a)?;
@@ -339,10 +346,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     // Two models on one prefix would interleave their states in every
     // subscriber. (Dead ones were cleaned up when the bus opened.)
     if states.publishers() > 1 {
-        bail!(
-            "prefix `{}` already has a model: another `rotorlab serve` or `fly` is running on it; stop it or choose another --prefix",
-            a.prefix
-        );
+        return Err(prefix_taken(&a.prefix));
     }
     let health_tx = bus.health_sender()?;
     let inputs = bus.input_receiver()?;
