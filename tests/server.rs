@@ -264,11 +264,7 @@ fn issue4_pilot_crash_is_flagged_within_100_ms_and_a_new_station_resumes() {
 /// Stops or resumes a process (`-STOP`, `-CONT`): a station that hangs
 /// instead of crashing.
 fn signal(child: &Child, sig: &str) {
-    let ok = Command::new("kill")
-        .args([sig, &child.id().to_string()])
-        .status()
-        .unwrap()
-        .success();
+    let ok = procs::signal(&child.id().to_string(), sig);
     assert!(ok, "kill {sig} {} failed", child.id());
 }
 

@@ -46,10 +46,7 @@ pub fn rotorlab_within(args: &[&str], limit: Duration) -> std::process::Output {
     let t0 = Instant::now();
     while child.try_wait().unwrap().is_none() {
         if t0.elapsed() > limit {
-            let group = format!("-{}", child.id());
-            let _ = std::process::Command::new("kill")
-                .args(["-KILL", "--", &group])
-                .status();
+            signal(&format!("-{}", child.id()), "-KILL");
             let out = child.wait_with_output().unwrap();
             panic!(
                 "rotorlab {args:?} still ran after {limit:?}:\n{}",
@@ -59,6 +56,15 @@ pub fn rotorlab_within(args: &[&str], limit: Duration) -> std::process::Output {
         std::thread::sleep(Duration::from_millis(20));
     }
     child.wait_with_output().unwrap()
+}
+
+/// Send `sig` (`-STOP`, `-CONT`, `-KILL`) to `target`: a pid, or `-pgid`
+/// for a whole process group. True when `kill` succeeded.
+pub fn signal(target: &str, sig: &str) -> bool {
+    std::process::Command::new("kill")
+        .args([sig, "--", target])
+        .status()
+        .is_ok_and(|s| s.success())
 }
 
 /// The machine's cores, as the tests of one binary share them. The harness
