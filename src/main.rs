@@ -292,6 +292,12 @@ fn main() -> Result<()> {
             let s = pilot_io::run(&a)?;
             eprintln!("{}", s.describe());
         }
+        Command::Bench(a) if a.fleet.is_some() => {
+            let r = bench::run_fleet(&a, &|line| eprintln!("{line}"))?;
+            for line in r.lines() {
+                println!("{line}");
+            }
+        }
         Command::Bench(a) => {
             let r = bench::run(&a)?;
             println!("{} steps/rev (dt {:.3} ms)", r.steps_per_rev, r.dt_s * 1e3);

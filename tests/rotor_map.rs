@@ -205,6 +205,36 @@ fn issue6_every_command_flies_the_map() {
         "{}",
         stderr(&o)
     );
+    // --fleet steps as many vehicles with each rotor on every core, in
+    // alternate rounds: both kinds take the same steps.
+    let fleet = tmp("every", "fleet.json");
+    let o = rotorlab(&[
+        "bench",
+        "--seconds",
+        "0.3",
+        "--fleet",
+        "9",
+        "--rotor",
+        "map",
+        m,
+        "--json",
+        fleet.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&fleet).unwrap()).unwrap();
+    let steps = |k: &str| j[k]["vehicle_steps"].as_u64().unwrap_or(0);
+    assert_eq!(j["vehicles"], 9, "{j}");
+    assert!(steps("map") >= 2 * 20 * 9, "{j}");
+    assert_eq!(steps("map"), steps("blade_element"), "{j}");
+    assert!(j["speedup"].as_f64().is_some_and(f64::is_finite), "{j}");
+    let o = rotorlab(&["bench", "--seconds", "0.3", "--fleet", "3"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("give --rotor map FILE"),
+        "{}",
+        stderr(&o)
+    );
     // `info` says what the map carries: the flap dynamics identified at the
     // level trims of its μ nodes (0, 0.05, 0.14, 0.26; the 0.4 one does
     // not trim) and at the fastest level trim short of it (μ 0.342), each

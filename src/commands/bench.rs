@@ -42,6 +42,14 @@ pub struct BenchArgs {
     /// the most any surrogate could give this model.
     #[arg(long, conflicts_with = "alone")]
     pub ceiling: bool,
+    /// With a rotor map: step this many vehicles with the map and as many
+    /// with the blade-element rotor on every core, trimmed across 0–120 kt
+    /// (what a fleet's vehicle-step costs, `bench_fleet`).
+    #[arg(long, conflicts_with_all = ["alone", "ceiling", "steps_per_rev"])]
+    pub fleet: Option<usize>,
+    /// With `--fleet`: threads to step it on (default: every core).
+    #[arg(long, requires = "fleet")]
+    pub threads: Option<usize>,
 }
 
 /// One model's figures.
@@ -246,10 +254,46 @@ impl Runner {
     }
 }
 
-pub fn run(a: &BenchArgs) -> Result<BenchReport> {
+fn check_seconds(a: &BenchArgs) -> Result<()> {
     if !(a.seconds.is_finite() && a.seconds > 0.0) {
         bail!("--seconds must be positive, got {}", a.seconds);
     }
+    Ok(())
+}
+
+fn write_json(path: Option<&PathBuf>, report: &impl Serialize) -> Result<()> {
+    if let Some(path) = path {
+        std::fs::write(path, serde_json::to_string_pretty(report)? + "\n")
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// `--fleet N`: many vehicles on every core ([`crate::commands::bench_fleet`]);
+/// progress goes to `progress`.
+pub fn run_fleet(
+    a: &BenchArgs,
+    progress: &dyn Fn(&str),
+) -> Result<crate::commands::bench_fleet::FleetReport> {
+    check_seconds(a)?;
+    let vehicles = a
+        .fleet
+        .ok_or_else(|| anyhow::anyhow!("run_fleet needs --fleet"))?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
+    let report = crate::commands::bench_fleet::run(
+        &p,
+        vehicles,
+        a.threads,
+        a.seconds,
+        a.reset_every,
+        progress,
+    )?;
+    write_json(a.json.as_ref(), &report)?;
+    Ok(report)
+}
+
+pub fn run(a: &BenchArgs) -> Result<BenchReport> {
+    check_seconds(a)?;
     let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
     if let Some(n) = a.steps_per_rev {
         if n < 4 {
@@ -316,9 +360,6 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         blade_element,
         ceiling,
     };
-    if let Some(path) = &a.json {
-        std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
-            .with_context(|| format!("cannot write {}", path.display()))?;
-    }
+    write_json(a.json.as_ref(), &report)?;
     Ok(report)
 }

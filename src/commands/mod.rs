@@ -1,6 +1,7 @@
 //! One module per command.
 
 pub mod bench;
+pub mod bench_fleet;
 pub mod compare;
 pub mod freq;
 pub mod linearize;
