@@ -9,7 +9,7 @@
 //! | 8 | header length H (u64) |
 //! | H | header, JSON ([`Header`]) |
 //! | 8 | value count V (u64) |
-//! | 8 V | values (f64) |
+//! | 4 V | values (f32), node after node, each node's in file order |
 //! | 32 | SHA-256 of everything before it |
 //!
 //! Reading refuses, with the file's name and the reason: another
@@ -18,7 +18,7 @@
 //! and values that are not finite. Nothing here panics on file contents.
 
 use crate::error::MapError;
-use crate::layout::K;
+use crate::layout::{K, MEMORY_ORDER};
 use crate::map::{Header, RotorMap};
 use sha2::{Digest, Sha256};
 use std::path::Path;
@@ -30,7 +30,10 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// 4: the blade-element rotor's flap dynamics along the level trims.
 /// 5: and at loadings off each trim (a grid in μ and μz), in
 ///    tip-path-plane coordinates, settling at the map's own tip-path plane.
-pub const FORMAT_VERSION: u32 = 5;
+/// 6: values stored as f32, the precision the table has in memory (they
+///    were f32 widened to f64: half of every file was zeros' worth of
+///    mantissa). The same map, bit for bit, in half the file.
+pub const FORMAT_VERSION: u32 = 6;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -43,8 +46,8 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// The file's bytes for `map`.
 pub fn encode(map: &RotorMap) -> Vec<u8> {
     let header = serde_json::to_vec(&map.header).unwrap_or_default();
-    let values: Vec<f64> = map.tabulated().collect();
-    let mut b = Vec::with_capacity(64 + header.len() + 8 * values.len());
+    let values: Vec<f32> = map.file_values().collect();
+    let mut b = Vec::with_capacity(64 + header.len() + 4 * values.len());
     b.extend_from_slice(&SIGNATURE);
     b.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     b.extend_from_slice(&(header.len() as u64).to_le_bytes());
@@ -118,7 +121,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RotorMap, MapError> {
         .map_err(|_| corrupt("value count does not fit in memory".into()))?;
     let values = take(
         count
-            .checked_mul(8)
+            .checked_mul(4)
             .ok_or_else(|| corrupt(format!("value count {count} is impossible")))?,
         "values",
     )?;
@@ -152,18 +155,25 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RotorMap, MapError> {
     if !(header.tip_speed_ft_s > 0.0 && header.load_lag_s > 0.0) {
         return Err(corrupt("tip speed and load lag must be positive".into()));
     }
-    let data: Vec<f64> = values
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+    // Straight from the bytes into memory order: no copy of the table
+    // beyond the file's bytes and the table itself.
+    let table: Vec<f32> = values
+        .chunks_exact(4 * K)
+        .flat_map(|node| {
+            MEMORY_ORDER.iter().map(move |&i| {
+                let b = &node[4 * i..4 * i + 4];
+                f32::from_le_bytes([b[0], b[1], b[2], b[3]])
+            })
+        })
         .collect();
-    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+    if let Some(at) = table.iter().position(|v| !v.is_finite()) {
         return Err(corrupt(format!(
             "value {} of node {} is not finite",
-            header.values[i % K],
-            i / K
+            header.values[MEMORY_ORDER[at % K]],
+            at / K
         )));
     }
-    Ok(RotorMap::new(header, data))
+    Ok(RotorMap::from_table(header, table))
 }
 
 /// Reads fields in order; a short file is a typed error, never a panic.

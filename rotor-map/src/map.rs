@@ -89,11 +89,26 @@ impl RotorMap {
         }
     }
 
-    /// The K tabulated values, node after node (what the file stores).
-    pub fn tabulated(&self) -> impl Iterator<Item = f64> + '_ {
+    /// A table already in memory order (the file's reader).
+    pub(crate) fn from_table(header: Header, table: Vec<f32>) -> RotorMap {
+        RotorMap {
+            header,
+            table,
+            source: None,
+        }
+    }
+
+    /// The K tabulated values, node after node, as stored (what the file
+    /// holds).
+    pub fn file_values(&self) -> impl Iterator<Item = f32> + '_ {
         self.table
             .chunks(K)
-            .flat_map(|node| MEMORY_PLACE.iter().map(|&m| f64::from(node[m])))
+            .flat_map(|node| MEMORY_PLACE.iter().map(|&m| node[m]))
+    }
+
+    /// The same, widened.
+    pub fn tabulated(&self) -> impl Iterator<Item = f64> + '_ {
+        self.file_values().map(f64::from)
     }
 
     /// The K values of node (i, j, k, l), in file order.

@@ -159,3 +159,43 @@ fn issue6_a_damaged_flap_table_is_refused() {
         Err(MapError::Corrupt { .. })
     ));
 }
+
+/// Where value `i` of node `n` sits in the file's bytes, and the file's
+/// length as the layout gives it: signature, version, header length,
+/// header, value count, 4 bytes (f32) a value, checksum.
+fn value_at(bytes: &[u8], node: usize, i: usize) -> (usize, usize) {
+    let h = u64::from_le_bytes(bytes[12..20].try_into().unwrap()) as usize;
+    let count_at = 20 + h;
+    let count = u64::from_le_bytes(bytes[count_at..count_at + 8].try_into().unwrap()) as usize;
+    let values = count_at + 8;
+    (
+        values + 4 * (node * rotor_map::layout::K + i),
+        values + 4 * count + 32,
+    )
+}
+
+#[test]
+fn issue6_values_are_stored_as_the_f32_the_table_holds_and_a_non_finite_one_is_named() {
+    let (map, bytes) = tiny();
+    let (at, len) = value_at(&bytes, 1, 3);
+    assert_eq!(bytes.len(), len, "4 bytes a value");
+    let stored = f32::from_le_bytes(bytes[at..at + 4].try_into().unwrap());
+    let k = rotor_map::layout::K;
+    assert_eq!(Some(f64::from(stored)), map.tabulated().nth(k + 3));
+    let mut b = bytes.clone();
+    b[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+    let body = b.len() - 32;
+    use sha2::Digest;
+    let sum = sha2::Sha256::digest(&b[..body]);
+    b[body..].copy_from_slice(&sum);
+    match decode(&b) {
+        Err(MapError::Corrupt { why, .. }) => {
+            let name = &map.header.values[3];
+            assert!(
+                why.contains(&format!("value {name} of node 1 is not finite")),
+                "{why}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
