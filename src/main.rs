@@ -77,6 +77,10 @@ fn main() -> Result<()> {
                 r.flap_points,
                 r.flap_trims
             );
+            eprintln!(
+                "qualification ({:.1} s, kept in the file): {}",
+                r.qualify_seconds, r.qualification
+            );
         }
         Command::RotorMap(rotor_map::RotorMapCommand::Check(a)) => {
             let r = rotorlab::commands::rotor_check::run(&a, &mut |s| eprintln!("{s}"))?;

@@ -11,10 +11,15 @@ fn stderr(o: &Output) -> String {
 }
 
 /// A coarse map (`resolution` nodes per axis: 2 builds in a tenth of a
-/// second, 5 in about three seconds and flies) in this test's folder.
+/// second, 5 in about three seconds and flies) in this test's folder,
+/// without the build's qualification (a few seconds more).
 fn coarse_map(test: &str, resolution: &str) -> PathBuf {
+    build_map(test, resolution, &["--no-qualify"])
+}
+
+fn build_map(test: &str, resolution: &str, extra: &[&str]) -> PathBuf {
     let out = tmp(test, "coarse.rmap");
-    let o = rotorlab(&[
+    let mut args = vec![
         "rotor-map",
         "build",
         "--resolution",
@@ -22,7 +27,9 @@ fn coarse_map(test: &str, resolution: &str) -> PathBuf {
         "--quiet",
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ];
+    args.extend(extra);
+    let o = rotorlab(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     out
 }
@@ -54,6 +61,14 @@ fn refused(map: &Path, config: &str, why: &str) {
 fn issue6_bad_map_files_are_refused_by_name_and_reason() {
     let good = coarse_map("refuse", "2");
     let bytes = std::fs::read(&good).unwrap();
+    // Built with --no-qualify: `info` says it carries no verdicts.
+    let o = rotorlab(&["rotor-map", "info", good.to_str().unwrap()]);
+    assert!(
+        String::from_utf8_lossy(&o.stdout)
+            .contains("not qualified at build (built with --no-qualify"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
     let write = |name: &str, b: &[u8]| {
         let p = tmp("refuse", name);
         std::fs::write(&p, b).unwrap();
@@ -116,7 +131,8 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
 fn issue6_every_command_flies_the_map() {
     // 5 nodes per axis: on maps of 6 to 8 nodes the 110–120 kt trims stall
     // in their line search (docs/ROTOR_MAP.md, *Known limits*).
-    let map = coarse_map("every", "5");
+    // Qualified, as `rotor-map build` is by default.
+    let map = build_map("every", "5", &[]);
     let m = map.to_str().unwrap();
     let csv_be = tmp("every", "be.csv");
     let csv_map = tmp("every", "map.csv");
@@ -243,6 +259,54 @@ fn issue6_every_command_flies_the_map() {
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(s.contains(": 5 level trims, μ 0.000 to 0.34"), "{s}");
+    // ... and what its build's qualification found, kept in the file: the
+    // check's level trims every 2.5 kt to the blade-element rotor's top
+    // level speed, and the four responses, each verdict the one `rotor-map
+    // check` gives for the same speeds.
+    let q = rotor_map::file::read(&map)
+        .unwrap()
+        .header
+        .qualification
+        .expect("a map built by `rotor-map build` is qualified");
+    assert!(
+        s.contains(&format!(
+            "qualified at build against the blade-element rotor: {}",
+            q.summary()
+        )),
+        "{s}"
+    );
+    assert_eq!(q.trims.last().map(|t| t.airspeed_kt), Some(132.5), "{q:?}");
+    assert_eq!(q.responses.len(), 4);
+    let check_json = tmp("every", "check.json");
+    let o = rotorlab(&[
+        "rotor-map",
+        "check",
+        m,
+        "--speeds",
+        "0:7.5:2.5",
+        "--json",
+        check_json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let c: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&check_json).unwrap()).unwrap();
+    for (k, v) in q.trims.iter().take(4).enumerate() {
+        let t = &c["trim"][k];
+        assert_eq!(
+            (t["airspeed_kt"].as_f64(), t["pass"].as_bool()),
+            (Some(v.airspeed_kt), Some(v.inside)),
+            "{t}"
+        );
+        assert_eq!(t["torque_diff_pct"].as_f64(), v.torque_diff_pct, "{t}");
+    }
+    for (k, v) in q.responses.iter().enumerate() {
+        let r = &c["responses"][k];
+        assert_eq!(
+            (r["input"].as_str(), r["pass"].as_bool()),
+            (Some(v.input.as_str()), Some(v.inside)),
+            "{r}"
+        );
+    }
     // ... and where its table ends (μ 0.40 at 650 ft/s is 154 kt).
     assert!(
         s.contains("table: μ to 0.400 (an in-plane airspeed of 154 kt); at μ 0.000: μz -0.10"),

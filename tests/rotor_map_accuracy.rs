@@ -48,6 +48,7 @@ fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
         seconds: 5.0,
         json: None,
         plots,
+        to_reference_top: false,
     };
     let r = rotor_check::run(&a, &mut |_| {}).unwrap();
     eprintln!("{}\n{}", map.display(), r.table());
@@ -153,6 +154,43 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         assert!(first > inside_s, "{name} leaves a band at {first} s");
     }
     assert!(!r.passed);
+    // What `rotor-map build` keeps in the file: the same check, its level
+    // trims every 2.5 kt up to the blade-element rotor's top level speed
+    // (132.5 kt; it does not trim at 135). Measured: inside from hover to
+    // 127.5 kt, out at 130 kt (torque +10.6 %), and the map does not trim
+    // at 132.5 kt.
+    let q =
+        rotorlab::commands::rotor_map::qualify(&map, &root().join("configs/psh.toml"), &mut |_| {})
+            .unwrap();
+    eprintln!("{}", q.summary());
+    let last = q.trims.last().map(|t| t.airspeed_kt);
+    assert_eq!((q.trims.len(), last), (54, Some(132.5)), "{q:?}");
+    assert!(
+        q.trims_inside_to_kt().is_some_and(|kt| kt >= 125.0),
+        "{}",
+        q.summary()
+    );
+    // Its verdicts are the check's: the speeds both sweeps share, and the
+    // responses.
+    for t in &r.trim {
+        let v = q
+            .trims
+            .iter()
+            .find(|v| v.airspeed_kt == t.airspeed_kt)
+            .unwrap();
+        assert_eq!(v.inside, t.pass, "{v:?}");
+    }
+    for (v, resp) in q.responses.iter().zip(&r.responses) {
+        let first = resp
+            .bands
+            .iter()
+            .filter_map(|b| b.first_out_s)
+            .reduce(f64::min);
+        assert_eq!(
+            (v.input.as_str(), v.inside, v.first_out_s),
+            (resp.input, resp.pass, first)
+        );
+    }
 }
 
 #[test]

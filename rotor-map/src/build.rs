@@ -569,6 +569,7 @@ pub fn build(
         axes,
         values: names(),
         flap,
+        qualification: None,
     };
     Ok(RotorMap::new(header, data))
 }

@@ -17,11 +17,13 @@ pub mod grid;
 pub mod layout;
 pub mod map;
 pub mod periodic;
+pub mod qualification;
 
 pub use build::{build, ConfigId};
 pub use error::MapError;
 pub use grid::{Axes, Resolution};
 pub use map::{Header, RotorMap};
+pub use qualification::Qualification;
 
 use std::path::Path;
 use std::sync::Arc;

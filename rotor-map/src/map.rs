@@ -44,6 +44,11 @@ pub struct Header {
     /// The blade-element rotor's flap dynamics along the level trims
     /// (format 4).
     pub flap: FlapDynamics,
+    /// What the build found when it judged the map against the
+    /// blade-element rotor (`rotorlab rotor-map build`; absent when built
+    /// with `--no-qualify` or by the library alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub qualification: Option<crate::qualification::Qualification>,
 }
 
 /// The four table axes, for messages: in-plane advance ratio, the hub's
@@ -486,6 +491,7 @@ mod tests {
             axes,
             values: names(),
             flap: FlapDynamics::default(),
+            qualification: None,
         };
         RotorMap::new(header, data)
     }

@@ -45,6 +45,11 @@ pub struct CheckArgs {
     /// blade-element one.
     #[arg(long)]
     pub plots: Option<PathBuf>,
+    /// Judge the trims only up to the blade-element rotor's fastest level
+    /// trim among `speeds`, instead of refusing a speed it does not trim
+    /// at (the build's qualification sweeps to the top speed this way).
+    #[arg(skip)]
+    pub to_reference_top: bool,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -78,15 +83,18 @@ pub struct CheckReport {
     pub passed: bool,
 }
 
-fn trims(a: &CheckArgs, rotor: &RotorArgs) -> Result<Vec<TrimPoint>> {
-    let p = crate::commands::rotor::vehicle(&a.config, rotor)?;
-    let conds: Vec<TrimCondition> = parse_speeds(&a.speeds)?
-        .into_iter()
-        .map(|kt| TrimCondition::level(kt, p.initial.altitude))
+fn trims(
+    config: &Path,
+    rotor: &RotorArgs,
+    speeds: &[f64],
+    keep_going: bool,
+) -> Result<Vec<TrimPoint>> {
+    let p = crate::commands::rotor::vehicle(config, rotor)?;
+    let conds: Vec<TrimCondition> = speeds
+        .iter()
+        .map(|&kt| TrimCondition::level(kt, p.initial.altitude))
         .collect();
-    // Every speed is attempted: a map that cannot trim where the
-    // blade-element rotor can is a failed point, not a failed check.
-    sweep(&p, &conds, true, |_| {})
+    sweep(&p, &conds, keep_going, |_| {})
 }
 
 /// Response increments (from each model's own trim) over the window.
@@ -169,7 +177,16 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         rotor: vec!["map".into(), a.map.display().to_string()],
     };
     progress("trim sweep, blade-element rotor and map");
-    let (tb, tm) = (trims(a, &be)?, trims(a, &map)?);
+    let speeds = parse_speeds(&a.speeds)?;
+    // The blade-element sweep stops at its first failure when the check
+    // runs to its top speed; the map's attempts every speed the reference
+    // trimmed at: a map that cannot trim where the blade-element rotor can
+    // is a failed point, not a failed check.
+    let mut tb = trims(&a.config, &be, &speeds, !a.to_reference_top)?;
+    if a.to_reference_top && tb.len() > 1 && tb.last().is_some_and(|t| !t.converged) {
+        tb.pop();
+    }
+    let tm = trims(&a.config, &map, &speeds[..tb.len()], true)?;
     if let Some(bad) = tb.iter().find(|t| !t.converged) {
         bail!(
             "the blade-element rotor does not trim at {} kt ({}): choose other --speeds",
@@ -372,5 +389,61 @@ impl CheckReport {
             "FAIL: outside a band (see OUT)\n"
         };
         s
+    }
+}
+
+impl CheckReport {
+    /// The verdicts a map's header keeps ([`rotor_map::Qualification`]).
+    pub fn qualification(&self, a: &CheckArgs) -> rotor_map::Qualification {
+        use rotor_map::qualification::{ResponseVerdict, TrimVerdict};
+        let finite = |v: f64| v.is_finite().then_some(v);
+        rotor_map::Qualification {
+            bands: format!(
+                "14 CFR Part 60 App. C Table C2A: level-flight trim pitch ±{TRIM_PITCH_DEG}°, controls ±{TRIM_CONTROL_PCT} % of travel, torque ±{TRIM_TORQUE_PCT} %; short-term response pitch ±{}°, pitch rate ±{} °/s, n_z ±{} g, roll rate ±{} °/s and yaw rate ±{} °/s or {} % of the peak",
+                bands::PITCH_DEG,
+                bands::PITCH_RATE_DPS,
+                bands::NZ_G,
+                bands::ROLL_RATE_DPS,
+                bands::YAW_RATE_DPS,
+                100.0 * bands::RATE_FRACTION
+            ),
+            trims: self
+                .trim
+                .iter()
+                .map(|t| TrimVerdict {
+                    airspeed_kt: t.airspeed_kt,
+                    inside: t.pass,
+                    torque_diff_pct: finite(t.torque_diff_pct),
+                    worst_control_pct: finite(
+                        t.control_diff_pct
+                            .iter()
+                            .copied()
+                            .max_by(|x, y| x.abs().total_cmp(&y.abs()))
+                            .unwrap_or(f64::NAN),
+                    ),
+                    note: t.note.clone(),
+                })
+                .collect(),
+            response_speed_kt: a.response_speed,
+            response_seconds: a.seconds,
+            responses: self
+                .responses
+                .iter()
+                .map(|r| {
+                    let first = r
+                        .bands
+                        .iter()
+                        .filter_map(|b| b.first_out_s.map(|t| (t, b.quantity)))
+                        .min_by(|x, y| x.0.total_cmp(&y.0));
+                    ResponseVerdict {
+                        input: r.input.to_string(),
+                        inside: r.pass,
+                        first_out_s: first.map(|f| f.0),
+                        first_out: first.map(|f| f.1.to_string()),
+                        note: r.note.clone(),
+                    }
+                })
+                .collect(),
+        }
     }
 }

@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rotor_map::{ConfigId, Resolution};
 use serde::Serialize;
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug, Clone, clap::Subcommand)]
@@ -47,7 +47,18 @@ pub struct BuildArgs {
     /// No progress bar (for logs).
     #[arg(long)]
     pub quiet: bool,
+    /// Skip the qualification: by default the build judges the new map
+    /// against the blade-element rotor by the FAA bands (`rotor-map
+    /// check`, level trims every 2.5 kt to the top level speed, and the four
+    /// standard responses; a few seconds) and keeps the verdicts in the
+    /// file, for whoever flies it.
+    #[arg(long)]
+    pub no_qualify: bool,
 }
+
+/// The qualification's trim sweep: from hover every 2.5 kt, as far as the
+/// blade-element rotor trims (`CheckArgs::to_reference_top`).
+pub const QUALIFY_SPEEDS: &str = "0:250:2.5";
 
 #[derive(Debug, Clone, clap::Args)]
 pub struct InfoArgs {
@@ -70,6 +81,10 @@ pub struct BuildReport {
     /// Flap-dynamics points identified, and at how many level trims.
     pub flap_points: usize,
     pub flap_trims: usize,
+    /// The qualification kept in the file, in one line, and its time (s);
+    /// or why there is none.
+    pub qualification: String,
+    pub qualify_seconds: f64,
 }
 
 pub fn build(a: &BuildArgs) -> Result<BuildReport> {
@@ -101,7 +116,7 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
     let t0 = Instant::now();
     // Without a terminal (CI logs) the bar does not draw: a line every 10 %.
     let terminal = std::io::stderr().is_terminal();
-    let map = rotor_map::build(&p, &id, &a.resolution, threads, &|done, total| {
+    let mut map = rotor_map::build(&p, &id, &a.resolution, threads, &|done, total| {
         bar.set_position(done as u64);
         if !terminal && !a.quiet && (done * 10 / total != (done - 1) * 10 / total) {
             eprintln!(
@@ -112,7 +127,31 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
     })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
-    let file_bytes = rotor_map::file::write(&map, &a.out)?;
+    let mut file_bytes = rotor_map::file::write(&map, &a.out)?;
+    let t1 = Instant::now();
+    let qualification = if a.no_qualify {
+        "none (--no-qualify)".to_string()
+    } else {
+        if !a.quiet {
+            eprintln!("qualifying the map against the blade-element rotor (FAA bands)");
+        }
+        let quiet = a.quiet;
+        let mut progress = |s: &str| {
+            if !quiet {
+                eprintln!("  {s}");
+            }
+        };
+        match qualify(&a.out, &a.config, &mut progress) {
+            Ok(q) => {
+                let summary = q.summary();
+                map.header.qualification = Some(q);
+                file_bytes = rotor_map::file::write(&map, &a.out)?;
+                summary
+            }
+            // The map itself is good; say why it carries no verdicts.
+            Err(e) => format!("none: the qualification could not run: {e:#}"),
+        }
+    };
     Ok(BuildReport {
         out: a.out.display().to_string(),
         nodes: total,
@@ -125,7 +164,32 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
         filled_nodes: map.header.filled_nodes,
         flap_points: map.header.flap.points().len(),
         flap_trims: map.header.flap.trims(),
+        qualification,
+        qualify_seconds: t1.elapsed().as_secs_f64(),
     })
+}
+
+/// `rotor-map check` on the map at `map`, to the blade-element rotor's top
+/// level speed: what the build keeps in the file. `progress` gets each
+/// stage.
+pub fn qualify(
+    map: &Path,
+    config: &Path,
+    progress: &mut dyn FnMut(&str),
+) -> Result<rotor_map::Qualification> {
+    use crate::commands::rotor_check::{self, CheckArgs};
+    let c = CheckArgs {
+        map: map.to_path_buf(),
+        config: config.to_path_buf(),
+        speeds: QUALIFY_SPEEDS.into(),
+        response_speed: 115.0,
+        seconds: 5.0,
+        json: None,
+        plots: None,
+        to_reference_top: true,
+    };
+    let report = rotor_check::run(&c, progress)?;
+    Ok(report.qualification(&c))
 }
 
 pub fn info(a: &InfoArgs) -> Result<String> {
@@ -190,5 +254,8 @@ pub fn info(a: &InfoArgs) -> Result<String> {
         map.data_bytes(),
         h.marched_solves,
         h.filled_nodes,
-    ))
+    ) + &match &h.qualification {
+        Some(q) => format!("\nqualified at build against the blade-element rotor: {}", q.summary()),
+        None => "\nnot qualified at build (built with --no-qualify or by the library): run `rotorlab rotor-map check`".to_string(),
+    })
 }

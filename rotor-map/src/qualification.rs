@@ -1,0 +1,195 @@
+//! What a map's build found when it judged the map against the
+//! blade-element rotor it came from, kept in the file's header.
+//!
+//! A map is characterised once and then shared (issue 6), and whoever flies
+//! it needs to know where it was shown to agree: the level trims by the FAA
+//! trim bands and the four standard responses by the short-term bands
+//! (`rotorlab rotor-map check`, which produces these verdicts; the numbers
+//! behind them are its report). Plain data: rotor-map does not judge.
+
+use serde::{Deserialize, Serialize};
+
+/// One level-flight trim speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrimVerdict {
+    pub airspeed_kt: f64,
+    /// Every difference inside its band (pitch, each control, torque).
+    pub inside: bool,
+    /// Map − blade-element torque (% of the blade-element one); `None`
+    /// when the map did not trim.
+    pub torque_diff_pct: Option<f64>,
+    /// The largest control difference (% of travel).
+    pub worst_control_pct: Option<f64>,
+    /// Why a point has no differences, or that it lies beyond the table.
+    pub note: Option<String>,
+}
+
+/// One standard response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResponseVerdict {
+    pub input: String,
+    pub inside: bool,
+    /// When the first quantity left its band, and which.
+    pub first_out_s: Option<f64>,
+    pub first_out: Option<String>,
+    pub note: Option<String>,
+}
+
+/// The build's judgement of its map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Qualification {
+    /// The bands, in words (their source).
+    pub bands: String,
+    /// Level trims from hover, every few knots, to the blade-element
+    /// rotor's fastest level trim.
+    pub trims: Vec<TrimVerdict>,
+    pub response_speed_kt: f64,
+    pub response_seconds: f64,
+    pub responses: Vec<ResponseVerdict>,
+}
+
+impl Qualification {
+    /// The fastest speed up to which every level trim from hover is
+    /// inside its bands (`None` when hover itself is not).
+    pub fn trims_inside_to_kt(&self) -> Option<f64> {
+        self.trims
+            .iter()
+            .take_while(|t| t.inside)
+            .last()
+            .map(|t| t.airspeed_kt)
+    }
+
+    /// The first trim outside its bands, past [`Self::trims_inside_to_kt`].
+    pub fn first_trim_outside(&self) -> Option<&TrimVerdict> {
+        self.trims.iter().find(|t| !t.inside)
+    }
+
+    /// One line for people: where the trims agree and what the responses
+    /// did.
+    pub fn summary(&self) -> String {
+        let top = self.trims.last().map_or(0.0, |t| t.airspeed_kt);
+        let n = self.trims.len();
+        let n_inside = self.trims.iter().filter(|t| t.inside).count();
+        let trims = match (self.trims_inside_to_kt(), self.first_trim_outside()) {
+            (_, None) => format!(
+                "level trims inside the bands at all {n} speeds checked, hover to {top} kt"
+            ),
+            (to, Some(out)) => format!(
+                "level trims inside the bands {}; first out at {} kt ({}); {n_inside} of {n} speeds inside, hover to {top} kt checked",
+                to.map_or_else(|| "nowhere from hover".to_string(), |to| format!("from hover to {to} kt")),
+                out.airspeed_kt,
+                out.torque_diff_pct.map_or_else(
+                    || out.note.clone().unwrap_or_else(|| "no trim".into()),
+                    |t| format!("torque {t:+.1} %")
+                )
+            ),
+        };
+        let inside = self.responses.iter().filter(|r| r.inside).count();
+        let outs: Vec<String> = self
+            .responses
+            .iter()
+            .filter(|r| !r.inside)
+            .map(|r| match (r.first_out_s, &r.first_out) {
+                (Some(t), Some(q)) => format!("{} out from {t:.2} s, {q} first", r.input),
+                _ => format!(
+                    "{} out ({})",
+                    r.input,
+                    r.note.as_deref().unwrap_or("no run")
+                ),
+            })
+            .collect();
+        let responses = if outs.is_empty() {
+            format!(
+                "all {} standard responses at {} kt inside for {} s",
+                self.responses.len(),
+                self.response_speed_kt,
+                self.response_seconds
+            )
+        } else {
+            format!(
+                "{inside} of {} standard responses at {} kt inside for {} s; {}",
+                self.responses.len(),
+                self.response_speed_kt,
+                self.response_seconds,
+                outs.join(", ")
+            )
+        };
+        format!("{trims}; {responses}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trim(kt: f64, inside: bool, torque: Option<f64>) -> TrimVerdict {
+        TrimVerdict {
+            airspeed_kt: kt,
+            inside,
+            torque_diff_pct: torque,
+            worst_control_pct: torque.map(|_| 0.1),
+            note: torque.is_none().then(|| "the map does not trim".into()),
+        }
+    }
+
+    fn q(trims: Vec<TrimVerdict>, responses: Vec<ResponseVerdict>) -> Qualification {
+        Qualification {
+            bands: "test".into(),
+            trims,
+            response_speed_kt: 115.0,
+            response_seconds: 5.0,
+            responses,
+        }
+    }
+
+    #[test]
+    fn the_trims_are_inside_up_to_the_first_that_is_not() {
+        let a = q(
+            vec![
+                trim(0.0, true, Some(0.1)),
+                trim(2.5, true, Some(0.2)),
+                trim(5.0, false, Some(10.6)),
+                trim(7.5, true, Some(0.2)),
+            ],
+            vec![],
+        );
+        assert_eq!(a.trims_inside_to_kt(), Some(2.5));
+        let s = a.summary();
+        assert!(
+            s.contains(
+                "from hover to 2.5 kt; first out at 5 kt (torque +10.6 %); 3 of 4 speeds inside, hover to 7.5 kt checked"
+            ),
+            "{s}"
+        );
+        let none = q(vec![trim(0.0, false, None)], vec![]);
+        assert_eq!(none.trims_inside_to_kt(), None);
+        let s = none.summary();
+        assert!(
+            s.starts_with("level trims inside the bands nowhere from hover; first out at 0 kt (the map does not trim)"),
+            "{s}"
+        );
+    }
+
+    #[test]
+    fn the_summary_names_each_response_out_and_when() {
+        let r = |input: &str, out: Option<(f64, &str)>| ResponseVerdict {
+            input: input.into(),
+            inside: out.is_none(),
+            first_out_s: out.map(|o| o.0),
+            first_out: out.map(|o| o.1.to_string()),
+            note: None,
+        };
+        let a = q(
+            vec![trim(0.0, true, Some(0.0))],
+            vec![
+                r("long-impulse", None),
+                r("lat-step", Some((2.9, "roll rate (deg/s)"))),
+            ],
+        );
+        let s = a.summary();
+        assert!(
+            s.contains("1 of 2 standard responses at 115 kt inside for 5 s; lat-step out from 2.90 s, roll rate (deg/s) first"),
+            "{s}"
+        );
+    }
+}
