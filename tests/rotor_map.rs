@@ -143,6 +143,17 @@ fn issue6_every_command_flies_the_map() {
         }
         let o = rotorlab(&a);
         assert!(o.status.success(), "{}", stderr(&o));
+        // The 5-node map's qualification found its level trims inside the
+        // bands only near hover (to 2.5 kt; measured): a run trimmed at the
+        // default 115 kt is told so, a blade-element run is not.
+        assert_eq!(
+            stderr(&o).contains(
+                "note: the map's qualification found its level trims inside the FAA bands from hover to"
+            ),
+            rotor.is_some(),
+            "{}",
+            stderr(&o)
+        );
     }
     // Same rows and columns, different rotor.
     let (a, b) = (

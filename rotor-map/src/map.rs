@@ -387,6 +387,13 @@ impl RotorSurrogate for RotorMap {
         &AXIS_NAMES
     }
 
+    fn level_trim_note(&self, airspeed_kt: f64) -> Option<String> {
+        self.header
+            .qualification
+            .as_ref()?
+            .level_trim_note(airspeed_kt)
+    }
+
     fn answer(&self, q: &HubQuery) -> HubAnswer {
         self.answer_with(q, Needed::All)
     }

@@ -64,6 +64,39 @@ impl Qualification {
         self.trims.iter().find(|t| !t.inside)
     }
 
+    /// What a run trimmed in level flight at `airspeed_kt` should know:
+    /// `None` inside the speeds whose trims were all inside their bands,
+    /// otherwise where they stopped being so.
+    pub fn level_trim_note(&self, airspeed_kt: f64) -> Option<String> {
+        let to = self.trims_inside_to_kt();
+        if to.is_some_and(|to| airspeed_kt <= to) {
+            return None;
+        }
+        let top = self.trims.last().map_or(0.0, |t| t.airspeed_kt);
+        let first = self.first_trim_outside().map_or_else(String::new, |t| {
+            format!(
+                ", first out at {} kt ({})",
+                t.airspeed_kt,
+                t.torque_diff_pct.map_or_else(
+                    || t.note.clone().unwrap_or_else(|| "no trim".into()),
+                    |d| format!("torque {d:+.1} %")
+                )
+            )
+        });
+        let inside = to.map_or_else(
+            || "at no speed from hover".to_string(),
+            |to| format!("from hover to {to} kt"),
+        );
+        Some(format!(
+            "the map's qualification found its level trims inside the FAA bands {inside}{first}; {airspeed_kt} kt is {}",
+            if airspeed_kt > top {
+                format!("beyond the speeds it checked (to {top} kt)")
+            } else {
+                "outside that".to_string()
+            }
+        ))
+    }
+
     /// One line for people: where the trims agree and what the responses
     /// did.
     pub fn summary(&self) -> String {
@@ -167,6 +200,32 @@ mod tests {
         assert!(
             s.starts_with("level trims inside the bands nowhere from hover; first out at 0 kt (the map does not trim)"),
             "{s}"
+        );
+    }
+
+    #[test]
+    fn a_level_trim_past_the_inside_speeds_gets_a_note() {
+        let a = q(
+            vec![
+                trim(0.0, true, Some(0.1)),
+                trim(2.5, true, Some(0.2)),
+                trim(5.0, false, Some(10.6)),
+            ],
+            vec![],
+        );
+        assert_eq!(a.level_trim_note(0.0), None);
+        assert_eq!(a.level_trim_note(2.5), None);
+        let n = a.level_trim_note(4.0).unwrap();
+        assert!(
+            n.contains(
+                "from hover to 2.5 kt, first out at 5 kt (torque +10.6 %); 4 kt is outside that"
+            ),
+            "{n}"
+        );
+        let n = a.level_trim_note(9.0).unwrap();
+        assert!(
+            n.ends_with("9 kt is beyond the speeds it checked (to 5 kt)"),
+            "{n}"
         );
     }
 

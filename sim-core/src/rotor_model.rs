@@ -159,6 +159,13 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     fn table_axes(&self) -> &[&'static str] {
         &[]
     }
+    /// A caution about a level trim at `airspeed_kt` (kt) from whoever
+    /// made the surrogate, where its own judgement against the rotor it
+    /// stands for did not find it inside (a rotor map keeps its build's);
+    /// `None` where it did, or when there is none.
+    fn level_trim_note(&self, _airspeed_kt: f64) -> Option<String> {
+        None
+    }
 }
 
 /// The blades as the body feels them when it accelerates: their mass and

@@ -85,6 +85,9 @@ pub fn level_trim(p: &Params, speed: f64, altitude: f64) -> Result<TrimResult> {
     if !(speed.is_finite() && (0.0..=250.0).contains(&speed)) {
         bail!("--speed must be between 0 and 250 kt, got {speed}");
     }
+    if let Some(n) = crate::commands::rotor::level_trim_note(p, speed) {
+        eprintln!("note: {n}");
+    }
     let t = trim(
         p,
         &TrimCondition::level(speed, altitude),

@@ -54,3 +54,13 @@ pub fn vehicle(config: &Path, rotor: &RotorArgs) -> Result<Params> {
     }
     Ok(p)
 }
+
+/// With a surrogate rotor: its maker's caution about a level trim at
+/// `airspeed_kt` (for a rotor map, where its build's qualification did not
+/// find the level trims inside their bands), for a command to print.
+pub fn level_trim_note(p: &Params, airspeed_kt: f64) -> Option<String> {
+    match &p.rotor_model {
+        sim_core::Rotor::Surrogate { surrogate, .. } => surrogate.level_trim_note(airspeed_kt),
+        sim_core::Rotor::BladeElement => None,
+    }
+}

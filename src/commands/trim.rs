@@ -276,6 +276,15 @@ pub fn run(a: &TrimArgs, progress: impl Fn(&TrimPoint)) -> Result<TrimSweep> {
             altitude_ft: altitude,
         })
         .collect();
+    // A map's qualification on the fastest of these speeds it cautions
+    // about (the note names the speeds it found inside).
+    if let Some(n) = speeds
+        .iter()
+        .rev()
+        .find_map(|&kt| crate::commands::rotor::level_trim_note(&p, kt))
+    {
+        eprintln!("note: {n}");
+    }
     let points = sweep(&p, &conds, a.keep_going, progress)?;
     let sweep = TrimSweep {
         config: a.config.display().to_string(),
