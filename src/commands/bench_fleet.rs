@@ -182,22 +182,23 @@ impl Tally {
     }
 }
 
-/// `fleets[k]` for each thread: its share of the map vehicles and of the
+/// `shares[k]` is thread k's share of the map vehicles and of the
 /// blade-element ones. Every thread runs rounds until `seconds` have passed:
 /// all threads step their map vehicles, wait for each other, then their
 /// blade-element vehicles, and wait again. Only a thread's own stepping is
-/// timed, not its waits.
+/// timed, not its waits. (A model step returns its errors; it does not
+/// panic, which would leave the other threads at the barrier.)
 fn race(
     mut shares: Vec<[Vec<Vehicle>; 2]>,
     seconds: f64,
     reset_every: u64,
-) -> ([Tally; 2], Duration) {
+) -> Result<([Tally; 2], Duration)> {
     let threads = shares.len();
     let barrier = Barrier::new(threads);
     let stop = AtomicBool::new(false);
     let t0 = Instant::now();
     let deadline = Duration::from_secs_f64(seconds);
-    let tallies: Vec<[Tally; 2]> = std::thread::scope(|s| {
+    let tallies: Option<Vec<[Tally; 2]>> = std::thread::scope(|s| {
         let handles: Vec<_> = shares
             .iter_mut()
             .enumerate()
@@ -238,13 +239,14 @@ fn race(
             .collect();
         handles
             .into_iter()
-            .map(|h| h.join().unwrap_or([Tally::default(); 2]))
-            .collect()
+            .map(|h| h.join().ok())
+            .collect::<Option<Vec<_>>>()
     });
+    let tallies = tallies.ok_or_else(|| anyhow::anyhow!("a fleet thread panicked"))?;
     let sum = tallies.iter().fold([Tally::default(); 2], |a, t| {
         [a[0].add(t[0]), a[1].add(t[1])]
     });
-    (sum, t0.elapsed())
+    Ok((sum, t0.elapsed()))
 }
 
 /// The fleet run: `p` flies a rotor map; its blade-element twin is made
@@ -295,7 +297,7 @@ pub fn run(
     progress(&format!(
         "stepping {vehicles} vehicles per rotor on {threads} threads for {seconds} s"
     ));
-    let ([map, blade], wall) = race(shares, seconds, reset_every);
+    let ([map, blade], wall) = race(shares, seconds, reset_every)?;
     let dt = p.dt();
     let figures = |rotor: String, t: Tally| {
         let us = t.busy.as_secs_f64() * 1e6 / t.steps.max(1) as f64;
