@@ -10,7 +10,11 @@ use std::path::Path;
 
 /// Short-term response bands: pitch attitude (deg), pitch rate (deg/s),
 /// normal acceleration (g); roll and yaw rate (deg/s, or 10 % of the
-/// reference's peak when that is larger).
+/// reference's peak when that is larger). Table C2A gives the pitch part
+/// as "±1.5° pitch or ±2°/s pitch rate"; both are judged here, each on its
+/// own (the stricter reading: a run passes only if both hold). The roll
+/// and yaw rate bands are the table's control-response ones ("roll rate
+/// ±10 % or ±3°/s"), read as the wider of the two.
 pub const PITCH_DEG: f64 = 1.5;
 pub const PITCH_RATE_DPS: f64 = 2.0;
 pub const NZ_G: f64 = 0.1;
