@@ -24,6 +24,17 @@ pub struct TrimVerdict {
     pub note: Option<String>,
 }
 
+impl TrimVerdict {
+    /// What was wrong with it, in a few words: its torque difference, or
+    /// why there is none.
+    fn why(&self) -> String {
+        self.torque_diff_pct.map_or_else(
+            || self.note.clone().unwrap_or_else(|| "no trim".into()),
+            |d| format!("torque {d:+.1} %"),
+        )
+    }
+}
+
 /// One standard response.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ResponseVerdict {
@@ -74,14 +85,7 @@ impl Qualification {
         }
         let top = self.trims.last().map_or(0.0, |t| t.airspeed_kt);
         let first = self.first_trim_outside().map_or_else(String::new, |t| {
-            format!(
-                ", first out at {} kt ({})",
-                t.airspeed_kt,
-                t.torque_diff_pct.map_or_else(
-                    || t.note.clone().unwrap_or_else(|| "no trim".into()),
-                    |d| format!("torque {d:+.1} %")
-                )
-            )
+            format!(", first out at {} kt ({})", t.airspeed_kt, t.why())
         });
         let inside = to.map_or_else(
             || "at no speed from hover".to_string(),
@@ -111,10 +115,7 @@ impl Qualification {
                 "level trims inside the bands {}; first out at {} kt ({}); {n_inside} of {n} speeds inside, hover to {top} kt checked",
                 to.map_or_else(|| "nowhere from hover".to_string(), |to| format!("from hover to {to} kt")),
                 out.airspeed_kt,
-                out.torque_diff_pct.map_or_else(
-                    || out.note.clone().unwrap_or_else(|| "no trim".into()),
-                    |t| format!("torque {t:+.1} %")
-                )
+                out.why()
             ),
         };
         let inside = self.responses.iter().filter(|r| r.inside).count();

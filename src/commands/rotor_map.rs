@@ -141,6 +141,9 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
                 eprintln!("  {s}");
             }
         };
+        // The check reads the file just written, as whoever flies it will
+        // (its reading is checked on the way); the verdicts then go into
+        // the header and the file is written again.
         match qualify(&a.out, &a.config, &mut progress) {
             Ok(q) => {
                 let summary = q.summary();
