@@ -123,15 +123,19 @@ pub fn judge(quantity: Quantity, time: &[f64], run: &[f64], reference: &[f64]) -
     }
 }
 
-/// The earliest exit of a set of judged bands, for a title.
-pub fn verdict(bands: &[Band]) -> String {
+/// The earliest exit of a set of judged bands: when, and which quantity.
+pub fn first_out(bands: &[Band]) -> Option<(f64, &'static str)> {
     bands
         .iter()
         .filter_map(|b| b.first_out_s.map(|t| (t, b.quantity)))
         .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map_or("inside every band".to_string(), |(t, q)| {
-            format!("out from {t:.2} s: {q}")
-        })
+}
+
+/// The earliest exit of a set of judged bands, for a title.
+pub fn verdict(bands: &[Band]) -> String {
+    first_out(bands).map_or("inside every band".to_string(), |(t, q)| {
+        format!("out from {t:.2} s: {q}")
+    })
 }
 
 /// A band drawn as one closed line: along its upper edge, back along its

@@ -430,11 +430,7 @@ impl CheckReport {
                 .responses
                 .iter()
                 .map(|r| {
-                    let first = r
-                        .bands
-                        .iter()
-                        .filter_map(|b| b.first_out_s.map(|t| (t, b.quantity)))
-                        .min_by(|x, y| x.0.total_cmp(&y.0));
+                    let first = bands::first_out(&r.bands);
                     ResponseVerdict {
                         input: r.input.to_string(),
                         inside: r.pass,
