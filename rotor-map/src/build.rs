@@ -319,7 +319,8 @@ impl Rig {
         from: &StateVector,
         pt: &Point,
         start: Start,
-    ) -> Result<([f64; K], StateVector, usize), String> {
+        neighbour: Option<&Linearised>,
+    ) -> Result<Node, String> {
         let mut marched = 0;
         self.settle(m, from, pt, start.revs(), start == Start::Cold)?;
         let start = *m.state();
@@ -329,11 +330,17 @@ impl Rig {
             let first = passage.linearise(m, start).ok()?;
             passage.solve(m, start, None, &first, &sample).ok()
         };
+        // The neighbour's Newton operator, taken at its periodic state
+        // (where this node's settle began), is close enough for the chord
+        // method here: a linearisation saved. Where it misses, a fresh one.
+        let near = |m: &mut Model, start: &StateVector| {
+            passage.solve(m, start, None, neighbour?, &sample).ok()
+        };
         let shot = match self.method {
             // Where the first shot misses (the settle left the rotor far
             // from its orbit after a large step between nodes), march
             // closer and shoot again.
-            Method::Shoot => shoot(m, &start).or_else(|| {
+            Method::Shoot => near(m, &start).or_else(|| shoot(m, &start)).or_else(|| {
                 self.settle(m, &start, pt, MARCH_REVS, false).ok()?;
                 let closer = *m.state();
                 shoot(m, &closer)
@@ -416,8 +423,23 @@ impl Rig {
                 }
             }
         }
-        Ok((out, periodic, marched))
+        Ok(Node {
+            values: out,
+            periodic,
+            marched,
+            lin,
+        })
     }
+}
+
+/// One node's solve: its values, its periodic rotor state and Newton
+/// operator (where the next node starts from), and how many of its solves
+/// were marched instead of shot.
+struct Node {
+    values: [f64; K],
+    periodic: StateVector,
+    marched: usize,
+    lin: Option<Linearised>,
 }
 
 /// Put the collective lag mode (all blades lagging together) at its
@@ -692,8 +714,8 @@ pub fn reference(p: &Params, x: [f64; 4], method: Method) -> Result<[f64; K], Ma
     m.set_body_mode(BodyMode::Clamped);
     let cold = *m.state();
     let pt = Point::at(x);
-    rig.node(&mut m, &cold, &pt, Start::Cold)
-        .map(|(v, ..)| v)
+    rig.node(&mut m, &cold, &pt, Start::Cold, None)
+        .map(|n| n.values)
         .map_err(|reason| MapError::BuildDiverged {
             node: 0,
             mu: x[0],
@@ -737,6 +759,7 @@ fn slice(
     m.set_body_mode(BodyMode::Clamped);
     let mut from = *m.state();
     let mut start = Start::Cold;
+    let mut lin: Option<Linearised> = None;
     let mut out = vec![0.0; r.mu_z * r.collective * r.cyclic * K];
     let mut failed = Vec::new();
     let mut marched = 0;
@@ -757,15 +780,18 @@ fn slice(
                 let n = axes.index(i, j, k, l);
                 let local = n - axes.index(i, 0, 0, 0);
                 // From the neighbour's periodic state, or else from cold.
-                let solved = rig.node(&mut m, &from, &pt, start).or_else(|_| {
-                    let cold = *Model::new(rig.params.clone()).state();
-                    rig.node(&mut m, &cold, &pt, Start::Cold)
-                });
+                let solved = rig
+                    .node(&mut m, &from, &pt, start, lin.as_ref())
+                    .or_else(|_| {
+                        let cold = *Model::new(rig.params.clone()).state();
+                        rig.node(&mut m, &cold, &pt, Start::Cold, None)
+                    });
                 match solved {
-                    Ok((v, periodic, n_marched)) => {
-                        out[local * K..(local + 1) * K].copy_from_slice(&v);
-                        from = periodic;
-                        marched += n_marched;
+                    Ok(node) => {
+                        out[local * K..(local + 1) * K].copy_from_slice(&node.values);
+                        from = node.periodic;
+                        marched += node.marched;
+                        lin = node.lin;
                         start = Start::Neighbour;
                     }
                     Err(reason) => failed.push(Failed {

@@ -14,10 +14,11 @@
 //! stick offset from its trim, so no two fly the same state; each is put
 //! back at its trim every `--reset-every` steps (and on a diverged step).
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use serde::Serialize;
-use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions, TrimResult};
+use sim_core::trim::{trimmed_model, TrimCondition, TrimResult};
 use sim_core::{Model, Params, Rotor, Snapshot, Stick};
+use std::panic::AssertUnwindSafe;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Barrier;
 use std::time::{Duration, Instant};
@@ -99,6 +100,13 @@ struct Vehicle {
     stick: Stick,
 }
 
+/// What a fleet thread steps: a vehicle, or in tests one that fails on
+/// purpose.
+trait Steps: Send {
+    /// `n` steps, resetting every `reset_every`; returns the resets.
+    fn steps(&mut self, n: u64, reset_every: u64) -> u64;
+}
+
 impl Vehicle {
     fn new(p: &Params, t: &TrimResult, i: usize) -> Vehicle {
         let m = trimmed_model(p, t);
@@ -117,7 +125,9 @@ impl Vehicle {
             stick,
         }
     }
+}
 
+impl Steps for Vehicle {
     /// `n` steps; back to the trim on a diverged step or every `reset_every`.
     fn steps(&mut self, n: u64, reset_every: u64) -> u64 {
         let mut resets = 0;
@@ -138,34 +148,30 @@ impl Vehicle {
 /// short of 120 kt) and says why; the fleet then flies the speeds below.
 fn trims(p: &Params, progress: &dyn Fn(&str)) -> Result<(Vec<TrimResult>, Option<String>)> {
     const STEP_KT: f64 = 5.0;
-    let opts = TrimOptions::default();
     let top = FLEET_SPEEDS_KT[FLEET_SPEEDS_KT.len() - 1];
-    let mut out = Vec::new();
-    let mut last: Option<TrimResult> = None;
-    for k in 0..=(top / STEP_KT).round() as usize {
-        let kt = k as f64 * STEP_KT;
-        let cond = TrimCondition::level(kt, p.initial.altitude);
-        let t = trim(p, &cond, last.as_ref(), &opts)
-            .with_context(|| format!("trim at {kt} kt ({})", p.rotor_model.describe()))?;
-        if !t.converged {
-            let why = format!(
-                "the {} does not trim at {kt} kt ({})",
-                p.rotor_model.describe(),
-                t.message.as_deref().unwrap_or("no reason given")
-            );
-            return Ok((out, Some(why)));
+    let conds: Vec<TrimCondition> = (0..=(top / STEP_KT).round() as usize)
+        .map(|k| TrimCondition::level(k as f64 * STEP_KT, p.initial.altitude))
+        .collect();
+    let mut results = crate::commands::trim::continued(p, &conds, false, |t| {
+        if t.converged && FLEET_SPEEDS_KT.contains(&t.condition.airspeed_kt) {
+            progress(&format!("  trimmed at {:.0} kt", t.condition.airspeed_kt));
         }
-        if FLEET_SPEEDS_KT.contains(&kt) {
-            progress(&format!("  trimmed at {kt:.0} kt"));
-            out.push(t.clone());
-        }
-        last = Some(t);
-    }
-    Ok((out, None))
+    })?;
+    let short = match results.last() {
+        Some(t) if !t.converged => Some(format!(
+            "the {} does not trim at {} kt ({})",
+            p.rotor_model.describe(),
+            t.condition.airspeed_kt,
+            t.message.as_deref().unwrap_or("no reason given")
+        )),
+        _ => None,
+    };
+    results.retain(|t| t.converged && FLEET_SPEEDS_KT.contains(&t.condition.airspeed_kt));
+    Ok((results, short))
 }
 
 /// Per-thread sums for one kind of rotor.
-#[derive(Default, Clone, Copy)]
+#[derive(Debug, Default, Clone, Copy)]
 struct Tally {
     steps: u64,
     busy: Duration,
@@ -186,16 +192,19 @@ impl Tally {
 /// blade-element ones. Every thread runs rounds until `seconds` have passed:
 /// all threads step their map vehicles, wait for each other, then their
 /// blade-element vehicles, and wait again. Only a thread's own stepping is
-/// timed, not its waits. (A model step returns its errors; it does not
-/// panic, which would leave the other threads at the barrier.)
-fn race(
-    mut shares: Vec<[Vec<Vehicle>; 2]>,
+/// timed, not its waits. A model step returns its errors and should not
+/// panic; if one does, its thread still meets the others at the barriers
+/// (a thread that left would leave them waiting for ever), the fleet stops
+/// at the end of that round, and the run is an error.
+fn race<V: Steps>(
+    mut shares: Vec<[Vec<V>; 2]>,
     seconds: f64,
     reset_every: u64,
 ) -> Result<([Tally; 2], Duration)> {
     let threads = shares.len();
     let barrier = Barrier::new(threads);
     let stop = AtomicBool::new(false);
+    let panicked = AtomicBool::new(false);
     let t0 = Instant::now();
     let deadline = Duration::from_secs_f64(seconds);
     let tallies: Option<Vec<[Tally; 2]>> = std::thread::scope(|s| {
@@ -203,7 +212,7 @@ fn race(
             .iter_mut()
             .enumerate()
             .map(|(k, share)| {
-                let (barrier, stop) = (&barrier, &stop);
+                let (barrier, stop, panicked) = (&barrier, &stop, &panicked);
                 s.spawn(move || {
                     let mut tally = [Tally::default(); 2];
                     let mut rounds = 0u64;
@@ -212,7 +221,8 @@ fn race(
                         // that every thread runs the same rounds and none
                         // is left waiting.
                         if k == 0 {
-                            stop.store(rounds >= 2 && t0.elapsed() >= deadline, Ordering::Relaxed);
+                            let done = rounds >= 2 && t0.elapsed() >= deadline;
+                            stop.store(done || panicked.load(Ordering::Relaxed), Ordering::Relaxed);
                         }
                         barrier.wait();
                         if stop.load(Ordering::Relaxed) {
@@ -221,10 +231,16 @@ fn race(
                         rounds += 1;
                         for (kind, vehicles) in share.iter_mut().enumerate() {
                             let t = Instant::now();
-                            let mut resets = 0;
-                            for v in vehicles.iter_mut() {
-                                resets += v.steps(ROUND_STEPS, reset_every);
-                            }
+                            let stepped = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                                vehicles
+                                    .iter_mut()
+                                    .map(|v| v.steps(ROUND_STEPS, reset_every))
+                                    .sum::<u64>()
+                            }));
+                            let resets = stepped.unwrap_or_else(|_| {
+                                panicked.store(true, Ordering::Relaxed);
+                                0
+                            });
                             tally[kind] = tally[kind].add(Tally {
                                 steps: ROUND_STEPS * vehicles.len() as u64,
                                 busy: t.elapsed(),
@@ -243,6 +259,9 @@ fn race(
             .collect::<Option<Vec<_>>>()
     });
     let tallies = tallies.ok_or_else(|| anyhow::anyhow!("a fleet thread panicked"))?;
+    if panicked.load(Ordering::Relaxed) {
+        bail!("a vehicle's step panicked (a bug: steps return their errors); the fleet stopped");
+    }
     let sum = tallies.iter().fold([Tally::default(); 2], |a, t| {
         [a[0].add(t[0]), a[1].add(t[1])]
     });
@@ -322,4 +341,62 @@ pub fn run(
         map,
         blade_element,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Counts its steps, and panics at step `panic_at` if given (the
+    /// fault a model step should never have).
+    struct Counter {
+        taken: u64,
+        panic_at: Option<u64>,
+    }
+
+    impl Steps for Counter {
+        fn steps(&mut self, n: u64, _reset_every: u64) -> u64 {
+            for _ in 0..n {
+                self.taken += 1;
+                if Some(self.taken) == self.panic_at {
+                    panic!("injected fault at step {}", self.taken);
+                }
+            }
+            0
+        }
+    }
+
+    fn fleet(panic_at: Option<u64>) -> Vec<[Vec<Counter>; 2]> {
+        let c = |panic_at| Counter { taken: 0, panic_at };
+        vec![
+            [vec![c(None)], vec![c(None)]],
+            [vec![c(panic_at)], vec![c(None)]],
+        ]
+    }
+
+    /// `race` on another thread, given up on after 60 s (a hang fails the
+    /// test instead of stalling the suite).
+    fn race_within_a_minute(shares: Vec<[Vec<Counter>; 2]>, seconds: f64) -> Result<[Tally; 2]> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(race(shares, seconds, 500).map(|(t, _)| t));
+        });
+        rx.recv_timeout(Duration::from_secs(60))
+            .expect("the fleet hung at its barrier")
+    }
+
+    #[test]
+    fn both_kinds_take_the_same_rounds() {
+        let [map, blade] = race_within_a_minute(fleet(None), 0.0).expect("a healthy fleet runs");
+        // Two threads, two rounds (the least a run takes), ROUND_STEPS each.
+        assert_eq!(map.steps, 2 * 2 * ROUND_STEPS);
+        assert_eq!(blade.steps, map.steps);
+    }
+
+    #[test]
+    fn a_vehicle_that_panics_stops_the_fleet_instead_of_hanging_it() {
+        let e = race_within_a_minute(fleet(Some(2 * ROUND_STEPS + 5)), 3600.0)
+            .expect_err("a panicked step is an error");
+        assert!(e.to_string().contains("panicked"), "{e}");
+    }
 }

@@ -230,30 +230,49 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
     }
 }
 
-/// Trim at each condition in turn, each from the last; stop at the first
-/// failure unless `keep_going`.
+/// Trim at each condition in turn, each from the last one that converged
+/// (the continuation every sweep of speeds uses: a trim far from its
+/// guess may not converge); stop after the first that does not converge
+/// unless `keep_going`. `each` sees every result as it comes.
+pub fn continued(
+    p: &Params,
+    conds: &[TrimCondition],
+    keep_going: bool,
+    mut each: impl FnMut(&TrimResult),
+) -> Result<Vec<TrimResult>> {
+    let opts = TrimOptions::default();
+    let mut last_good: Option<usize> = None;
+    let mut results: Vec<TrimResult> = vec![];
+    for cond in conds {
+        let kt = cond.airspeed_kt;
+        let from = last_good.map(|i| &results[i]);
+        let t = trim(p, cond, from, &opts)
+            .with_context(|| format!("trim at {kt} kt ({})", p.rotor_model.describe()))?;
+        each(&t);
+        let ok = t.converged;
+        results.push(t);
+        if ok {
+            last_good = Some(results.len() - 1);
+        } else if !keep_going {
+            break;
+        }
+    }
+    Ok(results)
+}
+
+/// [`continued`], as the points `rotorlab trim` prints.
 pub fn sweep(
     p: &Params,
     conds: &[TrimCondition],
     keep_going: bool,
     progress: impl Fn(&TrimPoint),
 ) -> Result<Vec<TrimPoint>> {
-    let opts = TrimOptions::default();
-    let mut prev: Option<TrimResult> = None;
     let mut points = vec![];
-    for cond in conds {
-        let kt = cond.airspeed_kt;
-        let t = trim(p, cond, prev.as_ref(), &opts).with_context(|| format!("trim at {kt} kt"))?;
-        let pt = point(p, &t);
+    continued(p, conds, keep_going, |t| {
+        let pt = point(p, t);
         progress(&pt);
-        let ok = t.converged;
         points.push(pt);
-        if ok {
-            prev = Some(t);
-        } else if !keep_going {
-            break;
-        }
-    }
+    })?;
     Ok(points)
 }
 
