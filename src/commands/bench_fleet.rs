@@ -152,8 +152,10 @@ fn trims(p: &Params, progress: &dyn Fn(&str)) -> Result<(Vec<TrimResult>, Option
     let conds: Vec<TrimCondition> = (0..=(top / STEP_KT).round() as usize)
         .map(|k| TrimCondition::level(k as f64 * STEP_KT, p.initial.altitude))
         .collect();
+    // A trim the fleet flies: converged, at one of its speeds.
+    let flown = |t: &TrimResult| t.converged && FLEET_SPEEDS_KT.contains(&t.condition.airspeed_kt);
     let mut results = crate::commands::trim::continued(p, &conds, false, |t| {
-        if t.converged && FLEET_SPEEDS_KT.contains(&t.condition.airspeed_kt) {
+        if flown(t) {
             progress(&format!("  trimmed at {:.0} kt", t.condition.airspeed_kt));
         }
     })?;
@@ -166,7 +168,7 @@ fn trims(p: &Params, progress: &dyn Fn(&str)) -> Result<(Vec<TrimResult>, Option
         )),
         _ => None,
     };
-    results.retain(|t| t.converged && FLEET_SPEEDS_KT.contains(&t.condition.airspeed_kt));
+    results.retain(flown);
     Ok((results, short))
 }
 
