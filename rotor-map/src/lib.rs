@@ -18,6 +18,7 @@ pub mod layout;
 pub mod map;
 pub mod periodic;
 pub mod qualification;
+pub mod trim_line;
 
 pub use build::{build, ConfigId};
 pub use error::MapError;

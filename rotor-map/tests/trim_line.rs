@@ -7,7 +7,7 @@
 //! map was 10.7 % off in torque at 125 kt (`rotorlab rotor-map check
 //! --speeds 0:132.5:2.5`).
 
-use rotor_map::build::{trim_line, FASTEST_TRIM_STEP_KT};
+use rotor_map::trim_line::{trim_line, FASTEST_TRIM_STEP_KT};
 use rotor_map::Resolution;
 use sim_core::trim::KT_TO_FPS;
 use std::path::PathBuf;
