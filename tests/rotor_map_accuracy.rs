@@ -40,12 +40,22 @@ fn check_with_plots(map: &Path, plots: Option<PathBuf>) -> CheckReport {
 }
 
 fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
+    check_with(map, speeds, plots, None)
+}
+
+fn check_with(
+    map: &Path,
+    speeds: &str,
+    plots: Option<PathBuf>,
+    amplitude: Option<f64>,
+) -> CheckReport {
     let a = CheckArgs {
         map: map.to_path_buf(),
         config: root().join("configs/psh.toml"),
         speeds: speeds.into(),
         response_speed: 115.0,
         seconds: 5.0,
+        amplitude,
         json: None,
         plots,
         to_reference_top: false,
@@ -154,6 +164,26 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         assert!(first > inside_s, "{name} leaves a band at {first} s");
     }
     assert!(!r.passed);
+    // Smaller inputs: the map's error grows faster than the input between
+    // 0.5 and 1 in (session 23). A quarter-inch input keeps every
+    // response inside its bands for 5 s (lateral step: roll rate within
+    // 0.42 of 3 °/s, pitch within 0.48 of 1.5°); at half an inch the
+    // doublet is inside (roll rate 1.89 of 3 °/s) and the step leaves only
+    // in pitch, from 4.29 s, as the aircraft departs.
+    let quarter = check_with(&map, "0", None, Some(0.25));
+    for resp in &quarter.responses {
+        assert!(resp.pass, "0.25 in {}: {:?}", resp.input, resp.bands);
+    }
+    let half = check_with(&map, "0", None, Some(0.5));
+    for resp in &half.responses {
+        let first = resp
+            .bands
+            .iter()
+            .filter_map(|b| b.first_out_s)
+            .fold(f64::MAX, f64::min);
+        let inside_s = if resp.input == "lat-step" { 4.0 } else { 5.0 };
+        assert!(first > inside_s, "0.5 in {}: {:?}", resp.input, resp.bands);
+    }
     // What `rotor-map build` keeps in the file: the same check, its level
     // trims every 2.5 kt up to the blade-element rotor's top level speed
     // (132.5 kt; it does not trim at 135). Measured: inside from hover to

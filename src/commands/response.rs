@@ -98,10 +98,13 @@ pub struct ResponseArgs {
     pub out: PathBuf,
 }
 
+/// The size of the thesis's standard inputs (in).
+pub const STANDARD_AMPLITUDE_IN: f64 = 1.0;
+
 /// The input shape, axis and run length for a test, with the thesis's
 /// parameters as defaults (`Long_Impulse.exc` … `Ped_Doublet.exc`).
 pub fn shape_for(a: &ResponseArgs, dt: f64) -> (Axis, Shape, f64) {
-    let amp = a.amplitude.unwrap_or(1.0);
+    let amp = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
     let delay = a.delay.unwrap_or(0.025);
     let rise = a.rise.unwrap_or(0.025);
     match a.input {

@@ -36,6 +36,11 @@ pub struct CheckArgs {
     /// Length of each response compared (s).
     #[arg(long, default_value_t = 5.0)]
     pub seconds: f64,
+    /// Size of the four standard inputs (in); default 1 in, the thesis's.
+    /// Smaller inputs show how much of a response's error grows faster
+    /// than the input (docs/ROTOR_MAP.md, *What limits the responses*).
+    #[arg(long)]
+    pub amplitude: Option<f64>,
     /// Also write the report here (JSON).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -78,6 +83,8 @@ pub struct ResponseAgreement {
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckReport {
     pub map: String,
+    /// Size of the standard inputs the responses were flown with (in).
+    pub amplitude_in: f64,
     pub trim: Vec<TrimAgreement>,
     pub responses: Vec<ResponseAgreement>,
     pub passed: bool,
@@ -107,6 +114,7 @@ fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::R
     let speed = a.response_speed.to_string();
     let secs = a.seconds.to_string();
     let cfg = a.config.display().to_string();
+    let amplitude = a.amplitude.map(|x| x.to_string());
     let mut args = vec![
         "response",
         "--config",
@@ -118,6 +126,9 @@ fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::R
         "--duration",
         &secs,
     ];
+    if let Some(x) = &amplitude {
+        args.extend(["--amplitude", x]);
+    }
     let owned: Vec<String> = rotor.forward();
     args.extend(owned.iter().map(String::as_str));
     let w = W::try_parse_from(args)?;
@@ -167,6 +178,9 @@ fn compare(input: &'static str, inc: &Traces) -> ResponseAgreement {
 pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport> {
     if !(a.seconds > 0.0 && a.seconds <= 60.0) {
         bail!("--seconds must be between 0 and 60, got {}", a.seconds);
+    }
+    if let Some(x) = a.amplitude.filter(|x| !(*x > 0.0 && x.is_finite())) {
+        bail!("--amplitude must be a positive number of inches, got {x}");
     }
     // Before the work, so that a folder that cannot be made costs nothing.
     if let Some(dir) = &a.plots {
@@ -263,6 +277,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     }
     let report = CheckReport {
         map: a.map.display().to_string(),
+        amplitude_in: a.amplitude.unwrap_or(response::STANDARD_AMPLITUDE_IN),
         passed: trim.iter().all(|t| t.pass) && responses.iter().all(|r| r.pass),
         trim,
         responses,
@@ -373,7 +388,10 @@ impl CheckReport {
                 s += &format!("       {n}\n");
             }
         }
-        s += "responses: worst |map − blade-element| of the increments from trim\n";
+        s += &format!(
+            "responses to {} in inputs: worst |map − blade-element| of the increments from trim\n",
+            self.amplitude_in
+        );
         for r in &self.responses {
             s += &format!("  {}: {}\n", r.input, if r.pass { "ok" } else { "OUT" });
             if let Some(n) = &r.note {
@@ -441,5 +459,40 @@ impl CheckReport {
                 })
                 .collect(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(amplitude: Option<f64>) -> CheckArgs {
+        CheckArgs {
+            map: PathBuf::from("no-such.rmap"),
+            config: PathBuf::from("configs/psh.toml"),
+            speeds: "0".into(),
+            response_speed: 115.0,
+            seconds: 5.0,
+            amplitude,
+            json: None,
+            plots: None,
+            to_reference_top: false,
+        }
+    }
+
+    /// A bad input size is refused by name before any trim is flown (the
+    /// map named here does not exist, so getting past the check would
+    /// fail differently).
+    #[test]
+    fn a_bad_amplitude_is_refused_before_the_work() {
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = run(&args(Some(bad)), &mut |_| {}).unwrap_err().to_string();
+            assert!(
+                e.starts_with("--amplitude must be a positive"),
+                "{bad}: {e}"
+            );
+        }
+        let e = run(&args(Some(0.5)), &mut |_| {}).unwrap_err();
+        assert!(!e.to_string().contains("--amplitude"), "{e:#}");
     }
 }

@@ -187,6 +187,7 @@ pub fn qualify(
         speeds: QUALIFY_SPEEDS.into(),
         response_speed: 115.0,
         seconds: 5.0,
+        amplitude: None,
         json: None,
         plots: None,
         to_reference_top: true,
