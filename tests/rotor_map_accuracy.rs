@@ -39,6 +39,11 @@ fn check_with_plots(map: &Path, plots: Option<PathBuf>) -> CheckReport {
     check_at(map, "0:120:10", plots)
 }
 
+/// When a response first leaves a band (s); `f64::MAX` if it never does.
+fn first_out_s(resp: &rotor_check::ResponseAgreement) -> f64 {
+    rotorlab::bands::first_out(&resp.bands).map_or(f64::MAX, |f| f.0)
+}
+
 fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
     check_with(map, speeds, plots, None)
 }
@@ -156,11 +161,7 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // 0.25 s).
     for (name, inside_s) in [("lat-step", 2.85), ("pedal-doublet", 1.76)] {
         let resp = r.responses.iter().find(|x| x.input == name).unwrap();
-        let first = resp
-            .bands
-            .iter()
-            .filter_map(|b| b.first_out_s)
-            .fold(f64::MAX, f64::min);
+        let first = first_out_s(resp);
         assert!(first > inside_s, "{name} leaves a band at {first} s");
     }
     assert!(!r.passed);
@@ -176,11 +177,7 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     }
     let half = check_with(&map, "0", None, Some(0.5));
     for resp in &half.responses {
-        let first = resp
-            .bands
-            .iter()
-            .filter_map(|b| b.first_out_s)
-            .fold(f64::MAX, f64::min);
+        let first = first_out_s(resp);
         let inside_s = if resp.input == "lat-step" { 4.0 } else { 5.0 };
         assert!(first > inside_s, "0.5 in {}: {:?}", resp.input, resp.bands);
     }
@@ -211,11 +208,7 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         assert_eq!(v.inside, t.pass, "{v:?}");
     }
     for (v, resp) in q.responses.iter().zip(&r.responses) {
-        let first = resp
-            .bands
-            .iter()
-            .filter_map(|b| b.first_out_s)
-            .reduce(f64::min);
+        let first = rotorlab::bands::first_out(&resp.bands).map(|f| f.0);
         assert_eq!(
             (v.input.as_str(), v.inside, v.first_out_s),
             (resp.input, resp.pass, first)
