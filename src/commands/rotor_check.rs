@@ -182,6 +182,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     if let Some(x) = a.amplitude.filter(|x| !(*x > 0.0 && x.is_finite())) {
         bail!("--amplitude must be a positive number of inches, got {x}");
     }
+    let amplitude_in = a.amplitude.unwrap_or(response::STANDARD_AMPLITUDE_IN);
     // Before the work, so that a folder that cannot be made costs nothing.
     if let Some(dir) = &a.plots {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -263,7 +264,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
                 agreement.note = rm.off_table_warning.clone();
                 if let Some(dir) = &a.plots {
                     let path = dir.join(format!("{input}.svg"));
-                    plot_response(&path, a.response_speed, &agreement, &inc)?;
+                    plot_response(&path, a.response_speed, amplitude_in, &agreement, &inc)?;
                 }
                 agreement
             }
@@ -277,7 +278,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     }
     let report = CheckReport {
         map: a.map.display().to_string(),
-        amplitude_in: a.amplitude.unwrap_or(response::STANDARD_AMPLITUDE_IN),
+        amplitude_in,
         passed: trim.iter().all(|t| t.pass) && responses.iter().all(|r| r.pass),
         trim,
         responses,
@@ -345,13 +346,14 @@ fn plot_trim(path: &Path, trim: &[TrimAgreement]) -> Result<()> {
 fn plot_response(
     path: &Path,
     speed_kt: f64,
+    amplitude_in: f64,
     agreement: &ResponseAgreement,
     inc: &Traces,
 ) -> Result<()> {
     inc.plot(
         path,
         &format!(
-            "{} at {speed_kt} kt, increments from trim: {}",
+            "{} ({amplitude_in} in) at {speed_kt} kt, increments from trim: {}",
             agreement.input,
             bands::verdict(&agreement.bands)
         ),

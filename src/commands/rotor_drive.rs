@@ -6,7 +6,7 @@
 //! (docs/ROTOR_MAP_LOG.md, "Session 14: driven").
 
 use crate::commands::linearize::level_trim;
-use crate::commands::response::{shape_for, InputKind, ResponseArgs};
+use crate::commands::response::{shape_for, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN};
 use crate::commands::rotor::{vehicle, RotorArgs};
 use crate::plot::{panels, Panel, Series};
 use anyhow::{bail, Context, Result};
@@ -26,6 +26,11 @@ pub struct DriveArgs {
     /// The blade-element response the map is driven along.
     #[arg(long, value_enum, default_value = "pedal-doublet")]
     pub input: InputKind,
+    /// Input size (in); default the thesis's 1 in. Negative flies the
+    /// mirror input, so a run at +A and one at −A separate the part of
+    /// an error even in the input from the odd.
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: Option<f64>,
     /// Level-flight airspeed of the trim the response starts from (kt).
     #[arg(long, default_value_t = 115.0)]
     pub speed: f64,
@@ -102,6 +107,7 @@ pub struct Difference {
 #[derive(Debug, Clone, Serialize)]
 pub struct DriveReport {
     pub input: String,
+    pub amplitude_in: f64,
     pub airspeed_kt: f64,
     pub reference_flapping: bool,
     pub differences: Vec<Difference>,
@@ -110,8 +116,9 @@ pub struct DriveReport {
 impl DriveReport {
     pub fn table(&self) -> String {
         let mut s = format!(
-            "map driven along the blade-element {} at {} kt{} (one-revolution means, map − blade-element):\n",
+            "map driven along the blade-element {} ({} in) at {} kt{} (one-revolution means, map − blade-element):\n",
             self.input,
+            self.amplitude_in,
             self.airspeed_kt,
             if self.reference_flapping {
                 ", its flap state the blade-element tip-path plane"
@@ -157,6 +164,25 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         bail!("--seconds must be between 0 and 600 s, got {}", a.seconds);
     }
     let be = vehicle(&a.config, &RotorArgs::default())?;
+    let dt = be.dt();
+    let response = ResponseArgs {
+        rotor: RotorArgs::default(),
+        config: a.config.clone(),
+        speed: a.speed,
+        altitude_ft: None,
+        input: a.input,
+        amplitude: a.amplitude,
+        delay: None,
+        hold: None,
+        rise: None,
+        duration: Some(a.seconds),
+        dof: 6,
+        out: PathBuf::new(),
+    };
+    let (axis, shape, _) = shape_for(&response, dt);
+    shape
+        .validate()
+        .map_err(|e| anyhow::anyhow!("input shape: {e}"))?;
     let mut map = vehicle(
         &a.config,
         &RotorArgs {
@@ -168,22 +194,6 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
     let mut m = trimmed_model(&be, &t);
     map.trim = t.stick;
-    let dt = m.dt();
-    let response = ResponseArgs {
-        rotor: RotorArgs::default(),
-        config: a.config.clone(),
-        speed: a.speed,
-        altitude_ft: None,
-        input: a.input,
-        amplitude: None,
-        delay: None,
-        hold: None,
-        rise: None,
-        duration: Some(a.seconds),
-        dof: 6,
-        out: PathBuf::new(),
-    };
-    let (axis, shape, _) = shape_for(&response, dt);
     let n = (a.seconds / dt).round() as usize;
     eprintln!("flying the blade-element {:?} ({n} steps)", a.input);
     let (mut samples, mut reference) = (Vec::with_capacity(n + 1), Vec::with_capacity(n + 1));
@@ -273,15 +283,53 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
             }
         };
         let title = format!(
-            "map driven along the blade-element {:?}, {} kt (one-revolution means)",
-            a.input, a.speed
+            "map driven along the blade-element {:?} ({} in), {} kt (one-revolution means)",
+            a.input,
+            a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN),
+            a.speed
         );
         panels(path, &title, "time (s)", &[0, 1, 2, 6, 7].map(panel))?;
     }
     Ok(DriveReport {
         input: format!("{:?}", a.input),
+        amplitude_in: a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN),
         airspeed_kt: a.speed,
         reference_flapping: a.reference_flapping,
         differences,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bad input size is refused by name before the map is read or a
+    /// trim flown (the map named here does not exist, so getting past the
+    /// check would fail differently).
+    #[test]
+    fn a_bad_amplitude_is_refused_before_the_work() {
+        let args = |amplitude| DriveArgs {
+            map: PathBuf::from("no-such.rmap"),
+            config: PathBuf::from("configs/psh.toml"),
+            input: InputKind::LatStep,
+            amplitude,
+            speed: 115.0,
+            seconds: 1.0,
+            reference_flapping: false,
+            csv: None,
+            plot: None,
+        };
+        for bad in [f64::NAN, f64::INFINITY] {
+            let e = format!("{:#}", run(&args(Some(bad))).unwrap_err());
+            assert!(
+                e.contains("`amplitude` must be a finite number"),
+                "{bad}: {e}"
+            );
+        }
+        let e = format!("{:#}", run(&args(Some(-0.5))).unwrap_err());
+        assert!(
+            e.contains("no-such.rmap") && !e.contains("amplitude"),
+            "{e}"
+        );
+    }
 }
