@@ -45,22 +45,18 @@ fn first_out_s(resp: &rotor_check::ResponseAgreement) -> f64 {
 }
 
 fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
-    check_with(map, speeds, plots, None)
+    check_with(map, speeds, plots, false)
 }
 
-fn check_with(
-    map: &Path,
-    speeds: &str,
-    plots: Option<PathBuf>,
-    amplitude: Option<f64>,
-) -> CheckReport {
+fn check_with(map: &Path, speeds: &str, plots: Option<PathBuf>, envelope: bool) -> CheckReport {
     let a = CheckArgs {
         map: map.to_path_buf(),
         config: root().join("configs/psh.toml"),
         speeds: speeds.into(),
         response_speed: 115.0,
         seconds: 5.0,
-        amplitude,
+        amplitude: None,
+        envelope,
         json: None,
         plots,
         to_reference_top: false,
@@ -165,22 +161,24 @@ fn issue6_default_map_against_the_blade_element_rotor() {
         assert!(first > inside_s, "{name} leaves a band at {first} s");
     }
     assert!(!r.passed);
-    // Smaller inputs: the map's error grows faster than the input between
-    // 0.5 and 1 in (session 23). A quarter-inch input keeps every
-    // response inside its bands for 5 s (lateral step: roll rate within
-    // 0.42 of 3 °/s, pitch within 0.48 of 1.5°); at half an inch the
-    // doublet is inside (roll rate 1.89 of 3 °/s) and the step leaves only
-    // in pitch, from 4.29 s, as the aircraft departs.
-    let quarter = check_with(&map, "0", None, Some(0.25));
-    for resp in &quarter.responses {
-        assert!(resp.pass, "0.25 in {}: {:?}", resp.input, resp.bands);
+    // Smaller inputs (`check --envelope`: each input at 0.1, 0.2, … 1 in
+    // until it leaves a band). The map's error grows faster than the
+    // input between 0.5 and 1 in (session 23). Measured (session 24): both
+    // impulses inside at every size; the lateral step inside up to 0.3 in,
+    // out at 0.4 in only in pitch, from 4.54 s, as the aircraft departs;
+    // the doublet inside up to 0.5 in, out at 0.6 in from 3.47 s.
+    let env = check_with(&map, "0", None, true).envelope;
+    let row = |name: &str| env.iter().find(|e| e.input == name).unwrap();
+    for name in ["long-impulse", "lat-impulse"] {
+        assert_eq!(row(name).inside_up_to_in, Some(1.0), "{:?}", row(name));
     }
-    let half = check_with(&map, "0", None, Some(0.5));
-    for resp in &half.responses {
-        let first = first_out_s(resp);
-        let inside_s = if resp.input == "lat-step" { 4.0 } else { 5.0 };
-        assert!(first > inside_s, "0.5 in {}: {:?}", resp.input, resp.bands);
+    let step = row("lat-step");
+    assert!(step.inside_up_to_in >= Some(0.3 - 1e-9), "{step:?}");
+    if let Some(exit) = step.first_out.as_ref().filter(|x| x.amplitude_in < 0.45) {
+        assert!(exit.at_s > Some(4.0), "{step:?}");
     }
+    let doublet = row("pedal-doublet");
+    assert!(doublet.inside_up_to_in >= Some(0.5 - 1e-9), "{doublet:?}");
     // What `rotor-map build` keeps in the file: the same check, its level
     // trims every 2.5 kt up to the blade-element rotor's top level speed
     // (132.5 kt; it does not trim at 135). Measured: inside from hover to

@@ -41,6 +41,12 @@ pub struct CheckArgs {
     /// than the input (docs/ROTOR_MAP.md, *What limits the responses*).
     #[arg(long)]
     pub amplitude: Option<f64>,
+    /// Also fly each standard input at a tenth of its size, two tenths,
+    /// and so on up to its full size, and report the largest size up to
+    /// which every size flown stays inside the bands: where the map can
+    /// stand in for the blade-element rotor in responses.
+    #[arg(long)]
+    pub envelope: bool,
     /// Also write the report here (JSON).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -80,6 +86,31 @@ pub struct ResponseAgreement {
     pub note: Option<String>,
 }
 
+/// How large a standard input the map follows inside the bands
+/// (`--envelope`).
+#[derive(Debug, Clone, Serialize)]
+pub struct EnvelopeRow {
+    pub input: &'static str,
+    /// The largest size flown (in) up to which every size flown stayed
+    /// inside every band; `None` when even the smallest left one.
+    pub inside_up_to_in: Option<f64>,
+    /// The next size (in), the first that left a band, and when and in
+    /// which quantity it first left; `None` when every size stayed inside.
+    pub first_out: Option<EnvelopeExit>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct EnvelopeExit {
+    pub amplitude_in: f64,
+    pub at_s: Option<f64>,
+    pub quantity: Option<&'static str>,
+    /// Why the map has no verdict there (it could not fly the response).
+    pub note: Option<String>,
+}
+
+/// Sizes the envelope flies, as fractions of the full input.
+pub const ENVELOPE_STEPS: usize = 10;
+
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckReport {
     pub map: String,
@@ -87,6 +118,8 @@ pub struct CheckReport {
     pub amplitude_in: f64,
     pub trim: Vec<TrimAgreement>,
     pub responses: Vec<ResponseAgreement>,
+    /// Empty unless `--envelope` was asked for.
+    pub envelope: Vec<EnvelopeRow>,
     pub passed: bool,
 }
 
@@ -105,7 +138,12 @@ fn trims(
 }
 
 /// Response increments (from each model's own trim) over the window.
-fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::Response> {
+fn response(
+    a: &CheckArgs,
+    rotor: &RotorArgs,
+    input: &str,
+    amplitude_in: f64,
+) -> Result<response::Response> {
     #[derive(Parser)]
     struct W {
         #[command(flatten)]
@@ -114,8 +152,8 @@ fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::R
     let speed = a.response_speed.to_string();
     let secs = a.seconds.to_string();
     let cfg = a.config.display().to_string();
-    let amplitude = a.amplitude.map(|x| x.to_string());
-    let mut args = vec![
+    let amplitude = amplitude_in.to_string();
+    let args = vec![
         "response",
         "--config",
         &cfg,
@@ -125,10 +163,10 @@ fn response(a: &CheckArgs, rotor: &RotorArgs, input: &str) -> Result<response::R
         input,
         "--duration",
         &secs,
+        "--amplitude",
+        &amplitude,
     ];
-    if let Some(x) = &amplitude {
-        args.extend(["--amplitude", x]);
-    }
+    let mut args = args;
     let owned: Vec<String> = rotor.forward();
     args.extend(owned.iter().map(String::as_str));
     let w = W::try_parse_from(args)?;
@@ -173,6 +211,79 @@ fn compare(input: &'static str, inc: &Traces) -> ResponseAgreement {
         bands,
         note: None,
     }
+}
+
+/// One standard input flown by both rotors at `amplitude_in` and judged;
+/// with the increments, unless the map could not fly it (then the
+/// verdict says why).
+fn fly_both(
+    a: &CheckArgs,
+    be: &RotorArgs,
+    map: &RotorArgs,
+    input: &'static str,
+    amplitude_in: f64,
+) -> Result<(ResponseAgreement, Option<Traces>)> {
+    let rb = response(a, be, input, amplitude_in)?;
+    Ok(match response(a, map, input, amplitude_in) {
+        Ok(rm) => {
+            let inc = increments(&rb, &rm);
+            let mut agreement = compare(input, &inc);
+            agreement.note = rm.off_table_warning.clone();
+            (agreement, Some(inc))
+        }
+        Err(e) => (
+            ResponseAgreement {
+                input,
+                bands: Vec::new(),
+                pass: false,
+                note: Some(format!("the map could not fly it: {e:#}")),
+            },
+            None,
+        ),
+    })
+}
+
+/// The input of `full` (already flown at `amplitude_in`) flown at
+/// 1/[`ENVELOPE_STEPS`], 2/[`ENVELOPE_STEPS`], … of that size until a
+/// size leaves a band. Every size below the first exit is flown, so no
+/// monotony in the size is assumed.
+fn envelope(
+    a: &CheckArgs,
+    be: &RotorArgs,
+    map: &RotorArgs,
+    full: &ResponseAgreement,
+    amplitude_in: f64,
+    progress: &mut dyn FnMut(&str),
+) -> Result<EnvelopeRow> {
+    let mut inside_up_to_in = None;
+    for k in 1..=ENVELOPE_STEPS {
+        let size = amplitude_in * k as f64 / ENVELOPE_STEPS as f64;
+        let verdict = if k == ENVELOPE_STEPS {
+            full.clone()
+        } else {
+            progress(&format!("envelope: {} at {size:.3} in", full.input));
+            fly_both(a, be, map, full.input, size)?.0
+        };
+        if !verdict.pass {
+            let first = bands::first_out(&verdict.bands);
+            return Ok(EnvelopeRow {
+                input: full.input,
+                inside_up_to_in,
+                first_out: Some(EnvelopeExit {
+                    amplitude_in: size,
+                    at_s: first.map(|f| f.0),
+                    quantity: first.map(|f| f.1),
+                    note: verdict.note,
+                }),
+            });
+        }
+        inside_up_to_in = Some(size);
+    }
+    Ok(EnvelopeRow {
+        input: full.input,
+        inside_up_to_in,
+        first_out: None,
+    })
 }
 
 pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport> {
@@ -256,32 +367,28 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     let mut responses = Vec::new();
     for input in RESPONSES {
         progress(&format!("{input} at {} kt", a.response_speed));
-        let rb = response(a, &be, input)?;
-        responses.push(match response(a, &map, input) {
-            Ok(rm) => {
-                let inc = increments(&rb, &rm);
-                let mut agreement = compare(input, &inc);
-                agreement.note = rm.off_table_warning.clone();
-                if let Some(dir) = &a.plots {
-                    let path = dir.join(format!("{input}.svg"));
-                    plot_response(&path, a.response_speed, amplitude_in, &agreement, &inc)?;
-                }
-                agreement
-            }
-            Err(e) => ResponseAgreement {
-                input,
-                bands: Vec::new(),
-                pass: false,
-                note: Some(format!("the map could not fly it: {e:#}")),
-            },
-        });
+        let (agreement, inc) = fly_both(a, &be, &map, input, amplitude_in)?;
+        if let (Some(dir), Some(inc)) = (&a.plots, &inc) {
+            let path = dir.join(format!("{input}.svg"));
+            plot_response(&path, a.response_speed, amplitude_in, &agreement, inc)?;
+        }
+        responses.push(agreement);
     }
+    let envelope = if a.envelope {
+        responses
+            .iter()
+            .map(|full| envelope(a, &be, &map, full, amplitude_in, progress))
+            .collect::<Result<Vec<_>>>()?
+    } else {
+        Vec::new()
+    };
     let report = CheckReport {
         map: a.map.display().to_string(),
         amplitude_in,
         passed: trim.iter().all(|t| t.pass) && responses.iter().all(|r| r.pass),
         trim,
         responses,
+        envelope,
     };
     if let Some(path) = &a.json {
         std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
@@ -403,12 +510,42 @@ impl CheckReport {
                 s += &format!("    {}\n", b.line());
             }
         }
+        if !self.envelope.is_empty() {
+            s += &format!(
+                "envelope: each input flown at 1/{ENVELOPE_STEPS}, 2/{ENVELOPE_STEPS}, … of {} in until it leaves a band\n",
+                self.amplitude_in
+            );
+            for e in &self.envelope {
+                s += &format!("  {}: {}\n", e.input, e.line());
+            }
+        }
         s += if self.passed {
             "PASS: within every band\n"
         } else {
             "FAIL: outside a band (see OUT)\n"
         };
         s
+    }
+}
+
+impl EnvelopeRow {
+    /// One line for people.
+    pub fn line(&self) -> String {
+        let inside = match self.inside_up_to_in {
+            Some(x) => format!("inside up to {x:.3} in"),
+            None => "outside at every size".to_string(),
+        };
+        match &self.first_out {
+            None => inside,
+            Some(x) => {
+                let how = match (x.at_s, x.quantity, &x.note) {
+                    (Some(t), Some(q), _) => format!("{q} out from {t:.3} s"),
+                    (_, _, Some(n)) => n.clone(),
+                    _ => "out".to_string(),
+                };
+                format!("{inside}; at {:.3} in {how}", x.amplitude_in)
+            }
+        }
     }
 }
 
@@ -476,6 +613,7 @@ mod tests {
             response_speed: 115.0,
             seconds: 5.0,
             amplitude,
+            envelope: false,
             json: None,
             plots: None,
             to_reference_top: false,

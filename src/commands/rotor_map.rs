@@ -188,6 +188,7 @@ pub fn qualify(
         response_speed: 115.0,
         seconds: 5.0,
         amplitude: None,
+        envelope: false,
         json: None,
         plots: None,
         to_reference_top: true,
