@@ -295,6 +295,7 @@ fn issue6_every_command_flies_the_map() {
         m,
         "--speeds",
         "0:7.5:2.5",
+        "--envelope",
         "--json",
         check_json.to_str().unwrap(),
     ]);
@@ -316,6 +317,15 @@ fn issue6_every_command_flies_the_map() {
             (r["input"].as_str(), r["pass"].as_bool()),
             (Some(v.input.as_str()), Some(v.inside)),
             "{r}"
+        );
+        // The envelope too: 0.1 in steps, and the largest size inside.
+        let e = &c["envelope"][k];
+        let kept = v.envelope.as_ref().expect("the build keeps the envelope");
+        assert_eq!(kept.step_in, 0.1, "{v:?}");
+        assert_eq!(
+            (e["input"].as_str(), e["inside_up_to_in"].as_f64()),
+            (Some(v.input.as_str()), kept.inside_up_to_in),
+            "{e}"
         );
     }
     // ... and where its table ends (μ 0.40 at 650 ft/s is 154 kt).

@@ -211,6 +211,9 @@ fn issue6_default_map_against_the_blade_element_rotor() {
             (v.input.as_str(), v.inside, v.first_out_s),
             (resp.input, resp.pass, first)
         );
+        // ... and the envelope the file keeps is the check's.
+        let kept = v.envelope.as_ref().map(|e| e.inside_up_to_in);
+        assert_eq!(kept, Some(row(resp.input).inside_up_to_in), "{v:?}");
     }
 }
 

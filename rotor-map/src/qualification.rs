@@ -44,6 +44,36 @@ pub struct ResponseVerdict {
     pub first_out_s: Option<f64>,
     pub first_out: Option<String>,
     pub note: Option<String>,
+    /// How large the input may be for the response to stay inside; `None`
+    /// in files built before it was measured (session 24).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope: Option<SizeEnvelope>,
+}
+
+/// The same input flown at `step_in`, twice that, … up to the standard
+/// size, until a size leaves a band.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SizeEnvelope {
+    pub step_in: f64,
+    /// The largest size up to which every size flown stayed inside every
+    /// band (in); `None` when even the smallest left one.
+    pub inside_up_to_in: Option<f64>,
+}
+
+impl ResponseVerdict {
+    /// Where it holds, for a response that is out at its full size.
+    fn envelope_words(&self) -> String {
+        match &self.envelope {
+            None => String::new(),
+            Some(SizeEnvelope {
+                inside_up_to_in: Some(x),
+                ..
+            }) => format!(" (inside up to {x:.2} in)"),
+            Some(SizeEnvelope { step_in, .. }) => {
+                format!(" (not inside at {step_in:.2} in either)")
+            }
+        }
+    }
 }
 
 /// The build's judgement of its map.
@@ -123,13 +153,16 @@ impl Qualification {
             .responses
             .iter()
             .filter(|r| !r.inside)
-            .map(|r| match (r.first_out_s, &r.first_out) {
-                (Some(t), Some(q)) => format!("{} out from {t:.2} s, {q} first", r.input),
-                _ => format!(
-                    "{} out ({})",
-                    r.input,
-                    r.note.as_deref().unwrap_or("no run")
-                ),
+            .map(|r| {
+                let out = match (r.first_out_s, &r.first_out) {
+                    (Some(t), Some(q)) => format!("{} out from {t:.2} s, {q} first", r.input),
+                    _ => format!(
+                        "{} out ({})",
+                        r.input,
+                        r.note.as_deref().unwrap_or("no run")
+                    ),
+                };
+                out + &r.envelope_words()
             })
             .collect();
         let responses = if outs.is_empty() {
@@ -238,6 +271,7 @@ mod tests {
             first_out_s: out.map(|o| o.0),
             first_out: out.map(|o| o.1.to_string()),
             note: None,
+            envelope: None,
         };
         let a = q(
             vec![trim(0.0, true, Some(0.0))],
@@ -251,5 +285,34 @@ mod tests {
             s.contains("1 of 2 standard responses at 115 kt inside for 5 s; lat-step out from 2.90 s, roll rate (deg/s) first"),
             "{s}"
         );
+        // With its envelope, where it holds; and a file from before the
+        // envelope was kept still reads.
+        let mut b = a.clone();
+        b.responses[1].envelope = Some(SizeEnvelope {
+            step_in: 0.1,
+            inside_up_to_in: Some(0.3),
+        });
+        b.responses[0].envelope = Some(SizeEnvelope {
+            step_in: 0.1,
+            inside_up_to_in: Some(1.0),
+        });
+        let s = b.summary();
+        assert!(
+            s.ends_with("lat-step out from 2.90 s, roll rate (deg/s) first (inside up to 0.30 in)"),
+            "{s}"
+        );
+        b.responses[1].envelope.as_mut().unwrap().inside_up_to_in = None;
+        assert!(
+            b.summary()
+                .ends_with("first (not inside at 0.10 in either)"),
+            "{}",
+            b.summary()
+        );
+        let old = r#"{"input":"lat-step","inside":false,"first_out_s":2.9,"first_out":"roll rate (deg/s)","note":null}"#;
+        let v: ResponseVerdict = serde_json::from_str(old).unwrap();
+        assert_eq!(v.envelope, None);
+        let back: ResponseVerdict =
+            serde_json::from_str(&serde_json::to_string(&b.responses[1]).unwrap()).unwrap();
+        assert_eq!(back, b.responses[1]);
     }
 }

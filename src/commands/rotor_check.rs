@@ -552,7 +552,7 @@ impl EnvelopeRow {
 impl CheckReport {
     /// The verdicts a map's header keeps ([`rotor_map::Qualification`]).
     pub fn qualification(&self, a: &CheckArgs) -> rotor_map::Qualification {
-        use rotor_map::qualification::{ResponseVerdict, TrimVerdict};
+        use rotor_map::qualification::{ResponseVerdict, SizeEnvelope, TrimVerdict};
         let finite = |v: f64| v.is_finite().then_some(v);
         rotor_map::Qualification {
             bands: format!(
@@ -588,12 +588,19 @@ impl CheckReport {
                 .iter()
                 .map(|r| {
                     let first = bands::first_out(&r.bands);
+                    let envelope = self.envelope.iter().find(|e| e.input == r.input).map(|e| {
+                        SizeEnvelope {
+                            step_in: self.amplitude_in / ENVELOPE_STEPS as f64,
+                            inside_up_to_in: e.inside_up_to_in,
+                        }
+                    });
                     ResponseVerdict {
                         input: r.input.to_string(),
                         inside: r.pass,
                         first_out_s: first.map(|f| f.0),
                         first_out: first.map(|f| f.1.to_string()),
                         note: r.note.clone(),
+                        envelope,
                     }
                 })
                 .collect(),

@@ -172,8 +172,8 @@ pub fn build(a: &BuildArgs) -> Result<BuildReport> {
     })
 }
 
-/// `rotor-map check` on the map at `map`, to the blade-element rotor's top
-/// level speed: what the build keeps in the file. `progress` gets each
+/// `rotor-map check --envelope` on the map at `map`, to the blade-element
+/// rotor's top level speed: what the build keeps in the file. `progress` gets each
 /// stage.
 pub fn qualify(
     map: &Path,
@@ -188,7 +188,7 @@ pub fn qualify(
         response_speed: 115.0,
         seconds: 5.0,
         amplitude: None,
-        envelope: false,
+        envelope: true,
         json: None,
         plots: None,
         to_reference_top: true,
