@@ -394,6 +394,13 @@ impl RotorSurrogate for RotorMap {
             .level_trim_note(airspeed_kt)
     }
 
+    fn response_note(&self, input: &str, airspeed_kt: f64, amplitude_in: f64) -> Option<String> {
+        self.header
+            .qualification
+            .as_ref()?
+            .response_note(input, airspeed_kt, amplitude_in)
+    }
+
     fn answer(&self, q: &HubQuery) -> HubAnswer {
         self.answer_with(q, Needed::All)
     }

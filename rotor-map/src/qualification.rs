@@ -51,7 +51,7 @@ pub struct ResponseVerdict {
 }
 
 /// The same input flown at `step_in`, twice that, … up to the standard
-/// size, until a size leaves a band.
+/// size ([`ENVELOPE_STEPS`] steps), until a size leaves a band.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SizeEnvelope {
     pub step_in: f64,
@@ -59,6 +59,10 @@ pub struct SizeEnvelope {
     /// band (in); `None` when even the smallest left one.
     pub inside_up_to_in: Option<f64>,
 }
+
+/// How many steps of [`SizeEnvelope::step_in`] the full size is: the
+/// envelope flies 1/10, 2/10, … of the input.
+pub const ENVELOPE_STEPS: usize = 10;
 
 impl ResponseVerdict {
     /// Where it holds, for a response that is out at its full size.
@@ -128,6 +132,51 @@ impl Qualification {
             } else {
                 "outside that".to_string()
             }
+        ))
+    }
+
+    /// What a run of the standard response `input` at `airspeed_kt`, its
+    /// input `amplitude_in` (in), should know: `None` where the envelope
+    /// kept has every size up to it inside, or where nothing was judged
+    /// (another speed, another input, a file without the envelope);
+    /// otherwise how far the envelope goes. A negative size flies the
+    /// mirror input, which the envelope (positive sizes) did not.
+    pub fn response_note(
+        &self,
+        input: &str,
+        airspeed_kt: f64,
+        amplitude_in: f64,
+    ) -> Option<String> {
+        let v = self.responses.iter().find(|r| r.input == input)?;
+        let e = v.envelope.as_ref()?;
+        if (airspeed_kt - self.response_speed_kt).abs() > 0.5 {
+            return None;
+        }
+        let size = amplitude_in.abs();
+        let tolerance = 1e-9 * e.step_in;
+        if amplitude_in >= 0.0 && e.inside_up_to_in.is_some_and(|x| size <= x + tolerance) {
+            return None;
+        }
+        let largest = e.step_in * ENVELOPE_STEPS as f64;
+        let found = match e.inside_up_to_in {
+            Some(x) => format!("inside the FAA bands up to {x:.2} in"),
+            None => format!(
+                "outside the FAA bands at every size from {:.2} in",
+                e.step_in
+            ),
+        };
+        let this = if amplitude_in < 0.0 {
+            format!("{amplitude_in} in flies the mirror input, which it did not check")
+        } else if size > largest + tolerance
+            && e.inside_up_to_in.is_some_and(|x| x + tolerance >= largest)
+        {
+            format!("{amplitude_in} in is beyond the sizes it checked")
+        } else {
+            format!("{amplitude_in} in is outside that")
+        };
+        Some(format!(
+            "the map's qualification found the {input} at {} kt {found} for {} s; {this}",
+            self.response_speed_kt, self.response_seconds
         ))
     }
 
@@ -314,5 +363,58 @@ mod tests {
         let back: ResponseVerdict =
             serde_json::from_str(&serde_json::to_string(&b.responses[1]).unwrap()).unwrap();
         assert_eq!(back, b.responses[1]);
+    }
+
+    #[test]
+    fn a_response_past_its_envelope_gets_a_note() {
+        let r = |input: &str, inside_up_to_in: Option<f64>| ResponseVerdict {
+            input: input.into(),
+            inside: inside_up_to_in == Some(1.0),
+            first_out_s: None,
+            first_out: None,
+            note: None,
+            envelope: Some(SizeEnvelope {
+                step_in: 0.1,
+                inside_up_to_in,
+            }),
+        };
+        let a = q(
+            vec![trim(0.0, true, Some(0.0))],
+            vec![
+                r("long-impulse", Some(1.0)),
+                r("lat-step", Some(0.3)),
+                r("pedal-doublet", None),
+            ],
+        );
+        // Inside its envelope, another speed, an input not judged: nothing.
+        assert_eq!(a.response_note("lat-step", 115.0, 0.3), None);
+        assert_eq!(a.response_note("lat-step", 115.0, 0.25), None);
+        assert_eq!(a.response_note("lat-step", 80.0, 1.0), None);
+        assert_eq!(a.response_note("coll-step", 115.0, 1.0), None);
+        assert_eq!(a.response_note("long-impulse", 115.0, 1.0), None);
+        let n = a.response_note("lat-step", 115.0, 1.0).unwrap();
+        assert_eq!(
+            n,
+            "the map's qualification found the lat-step at 115 kt inside the FAA bands up to 0.30 in for 5 s; 1 in is outside that"
+        );
+        let n = a.response_note("long-impulse", 115.0, 2.0).unwrap();
+        assert!(
+            n.ends_with("up to 1.00 in for 5 s; 2 in is beyond the sizes it checked"),
+            "{n}"
+        );
+        let n = a.response_note("pedal-doublet", 115.0, 0.1).unwrap();
+        assert!(
+            n.contains("outside the FAA bands at every size from 0.10 in"),
+            "{n}"
+        );
+        let n = a.response_note("lat-step", 115.0, -0.2).unwrap();
+        assert!(
+            n.ends_with("-0.2 in flies the mirror input, which it did not check"),
+            "{n}"
+        );
+        // A file from before the envelope: no claim either way.
+        let mut old = a.clone();
+        old.responses[1].envelope = None;
+        assert_eq!(old.response_note("lat-step", 115.0, 1.0), None);
     }
 }

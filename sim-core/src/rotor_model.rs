@@ -166,6 +166,13 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     fn level_trim_note(&self, _airspeed_kt: f64) -> Option<String> {
         None
     }
+    /// The same for a standard response (`input` by its command-line
+    /// name, `lat-step` …) from a level trim at `airspeed_kt` (kt), its
+    /// input `amplitude_in` (in): where the maker's judgement did not find
+    /// a response of that size inside.
+    fn response_note(&self, _input: &str, _airspeed_kt: f64, _amplitude_in: f64) -> Option<String> {
+        None
+    }
 }
 
 /// The blades as the body feels them when it accelerates: their mass and

@@ -5,7 +5,7 @@ use crate::commands::linearize::trim_and_linearize;
 use anyhow::{bail, Context, Result};
 use nalgebra::DVector;
 use sim_core::inputs::Shape;
-use sim_core::Stick;
+use sim_core::{Params, Stick};
 use std::path::PathBuf;
 
 /// Which stick axis an input moves.
@@ -215,11 +215,28 @@ pub const COLUMNS: [&str; 9] = [
 
 pub fn simulate(a: &ResponseArgs) -> Result<Response> {
     let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
+    simulate_vehicle(&p, a)
+}
+
+/// With a surrogate rotor: its maker's caution about this response at this
+/// size (for a rotor map, where its build's envelope did not find it
+/// inside the bands), for the command to print.
+pub fn response_note(p: &Params, a: &ResponseArgs) -> Option<String> {
+    let sim_core::Rotor::Surrogate { surrogate, .. } = &p.rotor_model else {
+        return None;
+    };
+    let input = clap::ValueEnum::to_possible_value(&a.input)?;
+    let amplitude = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
+    surrogate.response_note(input.get_name(), a.speed, amplitude)
+}
+
+/// [`simulate`] on a vehicle already read.
+pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
     let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
-    let (t, lm) = trim_and_linearize(&p, a.speed, altitude, 24)?;
+    let (t, lm) = trim_and_linearize(p, a.speed, altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;
-    let mut m = sim_core::trim::trimmed_model(&p, &t);
-    let mut unforced = sim_core::trim::trimmed_model(&p, &t);
+    let mut m = sim_core::trim::trimmed_model(p, &t);
+    let mut unforced = sim_core::trim::trimmed_model(p, &t);
     let dt = m.dt();
     let (axis, shape, duration) = shape_for(a, dt);
     shape
@@ -309,7 +326,11 @@ pub fn simulate(a: &ResponseArgs) -> Result<Response> {
 }
 
 pub fn run(a: &ResponseArgs) -> Result<Response> {
-    let r = simulate(a)?;
+    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
+    if let Some(n) = response_note(&p, a) {
+        eprintln!("note: {n}");
+    }
+    let r = simulate_vehicle(&p, a)?;
     std::fs::create_dir_all(&a.out)
         .with_context(|| format!("cannot create {}", a.out.display()))?;
     let mut csv = String::from("time_s,input_in");

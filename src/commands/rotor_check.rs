@@ -9,6 +9,7 @@ use crate::commands::rotor::RotorArgs;
 use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
 use anyhow::{bail, Context, Result};
 use clap::Parser;
+use rotor_map::qualification::ENVELOPE_STEPS;
 use serde::Serialize;
 use sim_core::trim::TrimCondition;
 use std::path::{Path, PathBuf};
@@ -108,9 +109,6 @@ pub struct EnvelopeExit {
     pub note: Option<String>,
 }
 
-/// Sizes the envelope flies, as fractions of the full input.
-pub const ENVELOPE_STEPS: usize = 10;
-
 #[derive(Debug, Clone, Serialize)]
 pub struct CheckReport {
     pub map: String,
@@ -153,7 +151,7 @@ fn response(
     let secs = a.seconds.to_string();
     let cfg = a.config.display().to_string();
     let amplitude = amplitude_in.to_string();
-    let args = vec![
+    let mut args = vec![
         "response",
         "--config",
         &cfg,
@@ -166,7 +164,6 @@ fn response(
         "--amplitude",
         &amplitude,
     ];
-    let mut args = args;
     let owned: Vec<String> = rotor.forward();
     args.extend(owned.iter().map(String::as_str));
     let w = W::try_parse_from(args)?;
