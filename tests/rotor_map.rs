@@ -180,11 +180,24 @@ fn issue6_every_command_flies_the_map() {
             "--out",
             resp.to_str().unwrap(),
         ],
+        vec![
+            "response",
+            "--input",
+            "lat-step",
+            "--duration",
+            "0.5",
+            "--out",
+            resp.to_str().unwrap(),
+        ],
     ];
+    let mut response_stderr = std::collections::BTreeMap::new();
     for mut a in runs {
         a.extend(["--rotor", "map", m]);
         let o = rotorlab(&a);
         assert!(o.status.success(), "{a:?}: {}", stderr(&o));
+        if a[0] == "response" {
+            response_stderr.insert(a[2], stderr(&o));
+        }
     }
     // bench measures the blade-element rotor in the same run.
     let o = rotorlab(&["bench", "--seconds", "0.3", "--rotor", "map", m]);
@@ -288,6 +301,19 @@ fn issue6_every_command_flies_the_map() {
     );
     assert_eq!(q.trims.last().map(|t| t.airspeed_kt), Some(132.5), "{q:?}");
     assert_eq!(q.responses.len(), 4);
+    // The 1 in responses flown above get a note exactly when the envelope
+    // kept did not find them inside at that size (measured on this map:
+    // the lateral impulse inside to 1 in, the lateral step not at 0.1 in).
+    for (input, err) in &response_stderr {
+        let v = q.responses.iter().find(|r| r.input == *input).unwrap();
+        let inside_at_1in = v
+            .envelope
+            .as_ref()
+            .and_then(|e| e.inside_up_to_in)
+            .is_some_and(|x| x >= 1.0 - 1e-9);
+        let note = format!("note: the map's qualification found the {input} at 115 kt");
+        assert_eq!(err.contains(&note), !inside_at_1in, "{v:?}: {err}");
+    }
     let check_json = tmp("every", "check.json");
     let o = rotorlab(&[
         "rotor-map",
