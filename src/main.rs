@@ -98,6 +98,9 @@ fn main() -> Result<()> {
         Command::RotorMap(rotor_map::RotorMapCommand::Probe(a)) => {
             let r = rotorlab::commands::rotor_probe::run(&a)?;
             print!("{}", r.table(a.threshold_pct));
+            if let Some(s) = a.corners.as_deref().and_then(|n| r.corners(n)) {
+                print!("{s}");
+            }
         }
         Command::RotorMap(rotor_map::RotorMapCommand::Drive(a)) => {
             let r = rotorlab::commands::rotor_drive::run(&a)?;

@@ -12,6 +12,9 @@ use sim_core::trim::trimmed_model;
 use sim_core::Stick;
 use std::path::PathBuf;
 
+/// The table's axes, in its order.
+const AXES: [&str; 4] = ["μ", "μz", "θ0", "B1s"];
+
 #[derive(Debug, Clone, clap::Args)]
 pub struct ProbeArgs {
     /// The map to probe.
@@ -25,6 +28,11 @@ pub struct ProbeArgs {
     /// magnitude of the same quantity at the probe (%).
     #[arg(long, default_value_t = 5.0)]
     pub threshold_pct: f64,
+    /// Also list the 16 corner values of the cell for this tabulated value
+    /// (a name from the table, e.g. `d_moment_y_ftlb_d_q_w`): which corner
+    /// a large interpolation error comes from.
+    #[arg(long)]
+    pub corners: Option<String>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -42,6 +50,9 @@ pub struct ProbeValue {
     pub corner_max: f64,
     /// Which axis the corners differ most along (μ, μz, θ0, B1s).
     pub steepest_axis: &'static str,
+    /// The 16 corner values, corner c at node + (c >> d & 1) along axis d
+    /// (μ, μz, θ0, B1s).
+    pub corners: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -49,10 +60,23 @@ pub struct ProbeReport {
     pub airspeed_kt: f64,
     /// (μ, μz, θ0, B1s_w) of the trim on the map's axes.
     pub coordinates: [f64; 4],
+    /// Where in its cell the trim lies: per axis the low node's index and
+    /// the fraction of the way to the next (0 on a node line).
+    pub cell: [(usize, f64); 4],
+    /// The cell's two nodes along each axis, on the unsheared axes (the
+    /// trim line's shift taken off; rad for θ0 and B1s).
+    pub cell_nodes: [[f64; 2]; 4],
     pub values: Vec<ProbeValue>,
 }
 
 pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
+    if let Some(n) = &a.corners {
+        if !names().contains(n) {
+            anyhow::bail!(
+                "--corners {n:?} is not a tabulated value; the names are those `rotor-map probe` lists (e.g. d_moment_y_ftlb_d_q_w)"
+            );
+        }
+    }
     let be = vehicle(&a.config, &RotorArgs::default())?;
     let text =
         std::fs::read(&a.config).with_context(|| format!("cannot read {}", a.config.display()))?;
@@ -106,13 +130,19 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
                 error_pct: 100.0 * (interp[k] - reference[k]).abs() / scale,
                 corner_min: at.iter().copied().fold(f64::INFINITY, f64::min),
                 corner_max: at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                steepest_axis: ["μ", "μz", "θ0", "B1s"][steepest],
+                steepest_axis: AXES[steepest],
+                corners: at,
             }
         })
         .collect();
     Ok(ProbeReport {
         airspeed_kt: a.speed,
         coordinates: x,
+        cell: cells,
+        cell_nodes: std::array::from_fn(|d| {
+            let a = axes.all()[d];
+            [a[cells[d].0], a[cells[d].0 + 1]]
+        }),
         values,
     })
 }
@@ -120,13 +150,22 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
 impl ProbeReport {
     pub fn table(&self, threshold_pct: f64) -> String {
         let x = self.coordinates;
+        let c = self.cell;
         let mut s = format!(
-            "blade-element trim at {} kt sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
+            "blade-element trim at {} kt sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
             self.airspeed_kt,
             x[0],
             x[1],
             x[2].to_degrees(),
             x[3].to_degrees(),
+            c[0].0,
+            c[0].1,
+            c[1].0,
+            c[1].1,
+            c[2].0,
+            c[2].1,
+            c[3].0,
+            c[3].1,
             "value",
             "map",
             "blade-element",
@@ -146,5 +185,26 @@ impl ProbeReport {
             );
         }
         s
+    }
+
+    /// The 16 corners of `name`'s cell, one line each, with where each
+    /// corner lies; `None` for a name the map does not tabulate.
+    pub fn corners(&self, name: &str) -> Option<String> {
+        let v = self.values.iter().find(|v| v.name == name)?;
+        let mut s = format!(
+            "{name} at the cell's corners (map {:.4e}, blade-element {:.4e}); axes unsheared, θ0 and B1s in degrees:\n",
+            v.map, v.blade_element
+        );
+        for (c, value) in v.corners.iter().enumerate() {
+            let at: Vec<String> = (0..4)
+                .map(|d| {
+                    let x = self.cell_nodes[d][c >> d & 1];
+                    let x = if d >= 2 { x.to_degrees() } else { x };
+                    format!("{} {x:+.4}", AXES[d])
+                })
+                .collect();
+            s += &format!("  {}: {value:.4e}\n", at.join(", "));
+        }
+        Some(s)
     }
 }
