@@ -432,18 +432,69 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
     assert!(o.status.success(), "{}", stderr(&o));
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(s.contains("blade-element trim at 60 kt sits at μ"), "{s}");
-    // Threshold 0 lists every value: 155 rows after the two header lines.
-    assert_eq!(s.lines().count(), 2 + 155, "{s}");
+    assert!(
+        s.contains("in its cell (node + fraction to the next): μ "),
+        "{s}"
+    );
+    // Threshold 0 lists every value: 155 rows after the three header lines.
+    assert_eq!(s.lines().count(), 3 + 155, "{s}");
     // A 3-node map is far off somewhere between its nodes.
     let worst = s
         .lines()
-        .skip(2)
+        .skip(3)
         .filter_map(|l| l.split_whitespace().nth(3)?.parse::<f64>().ok())
         .fold(0.0, f64::max);
     assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
     // Past the collective stop (135 kt) there is no level trim to probe
     // about: refused with the trim's reason, not probed at a guess.
     refuses_speed("probe", &map, "160", "trim at 160 kt");
+    // --corners: the 16 corner values of one value's cell, whose extremes
+    // are the table's "cell corners" columns for it.
+    let name = "d_moment_y_ftlb_d_q_w";
+    let probe = |extra: &[&str]| {
+        let mut a = vec!["rotor-map", "probe", map.to_str().unwrap(), "--speed", "60"];
+        a.extend(extra);
+        rotorlab(&a)
+    };
+    let o = probe(&["--threshold-pct", "0", "--corners", name]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    let row: Vec<f64> = s
+        .lines()
+        .find(|l| l.starts_with(name))
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let corners: Vec<f64> = s
+        .lines()
+        .filter(|l| l.starts_with("  μ "))
+        .filter_map(|l| l.rsplit(": ").next()?.parse().ok())
+        .collect();
+    assert_eq!(corners.len(), 16, "{s}");
+    let (lo, hi) = corners
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    // map, blade-element, error %, corner min, corner max (4 significant
+    // figures printed).
+    assert!(
+        (lo - row[3]).abs() <= 1e-3 * row[3].abs(),
+        "{lo} vs {row:?}"
+    );
+    assert!(
+        (hi - row[4]).abs() <= 1e-3 * row[4].abs(),
+        "{hi} vs {row:?}"
+    );
+    let o = probe(&["--corners", "no_such_value"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("is not a tabulated value"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty());
 }
 
 /// `rotor-map COMMAND MAP --speed SPEED` exits with code 1, says `why`,
