@@ -75,8 +75,9 @@ pub struct ResponseArgs {
     pub altitude_ft: Option<f64>,
     #[arg(long, value_enum)]
     pub input: InputKind,
-    /// Input amplitude (in); default 1 in (the thesis's tests).
-    #[arg(long)]
+    /// Input amplitude (in); default 1 in (the thesis's tests). Negative
+    /// flies the mirror input.
+    #[arg(long, allow_negative_numbers = true)]
     pub amplitude: Option<f64>,
     /// Delay before the input (s); default 0.025 s.
     #[arg(long)]

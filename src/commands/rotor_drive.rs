@@ -165,6 +165,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
     }
     let be = vehicle(&a.config, &RotorArgs::default())?;
     let dt = be.dt();
+    let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
     let response = ResponseArgs {
         rotor: RotorArgs::default(),
         config: a.config.clone(),
@@ -284,15 +285,13 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         };
         let title = format!(
             "map driven along the blade-element {:?} ({} in), {} kt (one-revolution means)",
-            a.input,
-            a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN),
-            a.speed
+            a.input, amplitude_in, a.speed
         );
         panels(path, &title, "time (s)", &[0, 1, 2, 6, 7].map(panel))?;
     }
     Ok(DriveReport {
         input: format!("{:?}", a.input),
-        amplitude_in: a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN),
+        amplitude_in,
         airspeed_kt: a.speed,
         reference_flapping: a.reference_flapping,
         differences,
