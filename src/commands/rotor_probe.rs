@@ -44,10 +44,6 @@ pub struct ProbeValue {
     /// same sensitivity over all 13 quantities, or the quantities
     /// themselves), %.
     pub error_pct: f64,
-    /// Smallest and largest value at the 16 corners of the cell: a wide
-    /// spread means the cell straddles a steep change (stall).
-    pub corner_min: f64,
-    pub corner_max: f64,
     /// Which axis the corners differ most along (μ, μz, θ0, B1s).
     pub steepest_axis: &'static str,
     /// The 16 corner values, corner c at node + (c >> d & 1) along axis d
@@ -128,8 +124,6 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
                 map: interp[k],
                 blade_element: reference[k],
                 error_pct: 100.0 * (interp[k] - reference[k]).abs() / scale,
-                corner_min: at.iter().copied().fold(f64::INFINITY, f64::min),
-                corner_max: at.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                 steepest_axis: AXES[steepest],
                 corners: at,
             }
@@ -145,6 +139,18 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         }),
         values,
     })
+}
+
+impl ProbeValue {
+    /// Smallest and largest value at the 16 corners of the cell: a wide
+    /// spread means the cell straddles a steep change (stall).
+    pub fn corner_range(&self) -> (f64, f64) {
+        self.corners
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            })
+    }
 }
 
 impl ProbeReport {
@@ -179,8 +185,8 @@ impl ProbeReport {
                 v.map,
                 v.blade_element,
                 v.error_pct,
-                v.corner_min,
-                v.corner_max,
+                v.corner_range().0,
+                v.corner_range().1,
                 v.steepest_axis
             );
         }
