@@ -584,11 +584,37 @@ fn issue6_a_flight_beyond_the_table_is_named() {
         ],
         &out,
     );
+    // Only the table's axes are named for a trim: the flap dynamics,
+    // identified at level trims and held beyond their loadings, do not
+    // move a steady state.
     assert_eq!(
         json["points"][0]["off_table"].as_str(),
         Some("μz below its first node"),
         "{json}"
     );
+    // A flight names the flap dynamics' held edges as well: the lateral
+    // step at 115 kt loads the rotor past the +24 ft/s column (in μz,
+    // below its first node) while μ, μz, θ0 and B1s_w stay in the table.
+    let resp = tmp("beyond", "lat-step");
+    let o = rotorlab(&[
+        "response",
+        "--input",
+        "lat-step",
+        "--duration",
+        "5",
+        "--out",
+        resp.to_str().unwrap(),
+        "--rotor",
+        "map",
+        m,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let step = stderr(&o);
+    assert!(
+        step.contains("s (flap-dynamics loading μz − μz_trim below its first node)"),
+        "{step}"
+    );
+    assert!(!step.contains("t = 0.000 s"), "{step}");
     // The served model flags each state beyond the table, and the flight
     // summary counts them: with the collective down 4 in from the 115 kt
     // trim, PSH dives off the table within 10 s.

@@ -4,7 +4,7 @@
 use crate::grid::Axes;
 use crate::layout::*;
 use serde::{Deserialize, Serialize};
-use sim_core::flap_dynamics::FlapDynamics;
+use sim_core::flap_dynamics::{FlapDynamics, FLAP_AXES};
 use sim_core::rotor_model::{HubAnswer, HubLoads, HubQuery, RotorSurrogate};
 use sim_core::vec3::Vec3;
 use sim_core::OffTable;
@@ -55,6 +55,18 @@ pub struct Header {
 /// own inflow along the shaft, collective and longitudinal cyclic in wind
 /// axes.
 pub const AXIS_NAMES: [&str; 4] = ["μ", "μz", "θ0", "B1s_w"];
+
+/// The axes a query can lie beyond, in [`OffTable`]'s bit order: the
+/// table's four, then the two of its flap dynamics, which hold their edge
+/// too ([`FlapDynamics::beyond`]).
+pub const OFF_TABLE_AXES: [&str; 6] = [
+    AXIS_NAMES[0],
+    AXIS_NAMES[1],
+    AXIS_NAMES[2],
+    AXIS_NAMES[3],
+    FLAP_AXES[0],
+    FLAP_AXES[1],
+];
 
 /// A rotor map: the header and, per node, the K tabulated values.
 #[derive(Debug, Clone, PartialEq)]
@@ -380,11 +392,20 @@ impl RotorSurrogate for RotorMap {
     }
 
     fn off_table(&self, q: &HubQuery) -> OffTable {
+        let x = self.coordinates(q);
+        let flap = self.header.flap.beyond(x[0], x[1]);
+        self.header
+            .axes
+            .off_table(x)
+            .union(flap.after(AXIS_NAMES.len() as u32))
+    }
+
+    fn off_table_steady(&self, q: &HubQuery) -> OffTable {
         self.header.axes.off_table(self.coordinates(q))
     }
 
     fn table_axes(&self) -> &[&'static str] {
-        &AXIS_NAMES
+        &OFF_TABLE_AXES
     }
 
     fn level_trim_note(&self, airspeed_kt: f64) -> Option<String> {

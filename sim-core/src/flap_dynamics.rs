@@ -31,6 +31,7 @@
 
 use crate::dynamics::{evaluate, Outputs};
 use crate::linear::{linearize, qs_reduce, to_full, to_linear, LinearError};
+use crate::off_table::OffTable;
 use crate::params::Params;
 use crate::state::VEL;
 use crate::trim::{trimmed_model, TrimResult};
@@ -244,6 +245,20 @@ pub struct FlapAnswer {
 /// Up to four points and their weights (summing to 1).
 type Blend<'a> = [(&'a FlapPoint, f64); 4];
 
+/// Names of the axes of [`FlapDynamics::beyond`], in its bit order.
+pub const FLAP_AXES: [&str; 2] = ["flap-dynamics μ", "flap-dynamics loading μz − μz_trim"];
+
+/// Where a query falls among the columns (see [`FlapDynamics::place`]).
+struct Place<'a> {
+    lo: &'a [FlapPoint],
+    hi: &'a [FlapPoint],
+    /// Weight of `hi`.
+    w: f64,
+    loading: f64,
+    mu_below: bool,
+    mu_above: bool,
+}
+
 impl FlapDynamics {
     pub fn new(points: Vec<FlapPoint>) -> FlapDynamics {
         FlapDynamics {
@@ -298,11 +313,10 @@ impl FlapDynamics {
         })
     }
 
-    /// The points about (`mu`, `mu_z`) and their weights: linear in μ
-    /// between the two columns about it, and in each column linear in the
-    /// loading μz − μz_trim(μ), with μz_trim interpolated between the
-    /// columns' trims. Held beyond every end; `None` for an empty table.
-    fn blend(&self, mu: f64, mu_z: f64) -> Option<Blend<'_>> {
+    /// The two columns about `mu`, the weight of the second, and the
+    /// loading μz − μz_trim(μ), μz_trim interpolated between the columns'
+    /// trims. Held beyond the ends of μ; `None` for an empty table.
+    fn place(&self, mu: f64, mu_z: f64) -> Option<Place<'_>> {
         let pts = &self.points;
         let starts = self.starts();
         let n = starts.len().checked_sub(1).filter(|&n| n > 0)?;
@@ -318,6 +332,24 @@ impl FlapDynamics {
         };
         let trim = |c: &[FlapPoint]| c[0].mu_z - c[0].loading;
         let loading = mu_z - (trim(lo) + (trim(hi) - trim(lo)) * w);
+        Some(Place {
+            lo,
+            hi,
+            w,
+            loading,
+            mu_below: k == 0,
+            mu_above: k == n && mu > pts[starts[n - 1]].mu,
+        })
+    }
+
+    /// The points about (`mu`, `mu_z`) and their weights: linear in μ
+    /// between the two columns about it, and in each column linear in the
+    /// loading μz − μz_trim(μ). Held beyond every end; `None` for an empty
+    /// table.
+    fn blend(&self, mu: f64, mu_z: f64) -> Option<Blend<'_>> {
+        let Place {
+            lo, hi, w, loading, ..
+        } = self.place(mu, mu_z)?;
         let (a0, a1, wa) = along(lo, loading)?;
         let (b0, b1, wb) = along(hi, loading)?;
         Some([
@@ -326,6 +358,29 @@ impl FlapDynamics {
             (b0, w * (1.0 - wb)),
             (b1, w * wb),
         ])
+    }
+
+    /// Where (`mu`, `mu_z`) lies beyond the points, so that
+    /// [`FlapDynamics::answer`] holds an edge's dynamics: bit 0 for μ past
+    /// the first or last trim, bit 1 for a loading past the ends of a
+    /// column it reads ([`FLAP_AXES`] names them). Inside for an empty
+    /// table, which answers nothing anyway.
+    pub fn beyond(&self, mu: f64, mu_z: f64) -> OffTable {
+        let Some(at) = self.place(mu, mu_z) else {
+            return OffTable::INSIDE;
+        };
+        let mut o = OffTable::INSIDE;
+        o.below |= u8::from(at.mu_below);
+        o.above |= u8::from(at.mu_above);
+        let read = [Some(at.lo), (at.w != 0.0).then_some(at.hi)];
+        for column in read.into_iter().flatten() {
+            let (Some(first), Some(last)) = (column.first(), column.last()) else {
+                continue;
+            };
+            o.below |= u8::from(at.loading < first.loading) << 1;
+            o.above |= u8::from(at.loading > last.loading) << 1;
+        }
+        o
     }
 
     /// The flapping `x_f` away from its settled value `settled` at
@@ -471,5 +526,38 @@ mod tests {
         bad[4].mu_z += 0.01;
         let bad = FlapDynamics::new(bad);
         assert_eq!(bad.validate(), Err(FlapTableError::ColumnTrim(4)));
+    }
+
+    /// Where the dynamics are held at an edge, `beyond` says so, and
+    /// nowhere else: μ past the last trim, a loading past a column's ends
+    /// (either column read, so the loading range narrows to the
+    /// narrower column's where one is).
+    #[test]
+    fn beyond_names_where_the_dynamics_are_held() {
+        let t = grid();
+        let at = |mu: f64, mu_z: f64| {
+            let o = t.beyond(mu, mu_z);
+            (o.below, o.above)
+        };
+        // Inside: on the trims, within both columns, and on an end.
+        assert_eq!(at(0.0, -0.05), (0, 0));
+        assert_eq!(at(0.2, -0.06), (0, 0));
+        assert_eq!(at(0.2, -0.031), (0, 0));
+        assert_eq!(at(0.1, -0.04), (0, 0));
+        // μ past the last trim, where the answer is the last column's.
+        assert_eq!(at(0.25, -0.05), (0, 0b01));
+        assert_eq!(decay(&t, 0.25, -0.05), decay(&t, 0.2, -0.05));
+        // A loading past the column's ends, held there.
+        assert_eq!(at(0.2, -0.07), (0b10, 0));
+        assert_eq!(at(0.2, -0.02), (0, 0b10));
+        assert_eq!(at(0.3, 0.5), (0, 0b11));
+        // Halfway in μ the hover column (loading 0 to 0.02) is read too:
+        // a loading of −0.005 is below it, though inside the other.
+        assert_eq!(at(0.1, -0.055), (0b10, 0));
+        assert_eq!(at(0.0, -0.055), (0b10, 0));
+        assert_eq!(
+            FlapDynamics::new(Vec::new()).beyond(0.3, 0.5),
+            OffTable::INSIDE
+        );
     }
 }

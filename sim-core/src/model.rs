@@ -17,7 +17,7 @@ use crate::dynamics::{evaluate, BodyMode, Outputs};
 use crate::error::{ConfigError, StepError};
 use crate::off_table::OffTable;
 use crate::params::Params;
-use crate::rotor_model::Rotor;
+use crate::rotor_model::{HubQuery, Rotor, RotorSurrogate};
 use crate::state::*;
 use crate::surrogate::hub_query;
 use crate::vec3::{Quat, Vec3};
@@ -211,10 +211,26 @@ impl Model {
     /// The table axes a surrogate rotor is read beyond at the current
     /// state for input `u` (always inside for the blade-element rotor).
     pub fn off_table(&self, u: &Stick) -> OffTable {
+        self.surrogate_off_table(u, |s, q| s.off_table(q))
+    }
+
+    /// Of those, the axes a steady state here (a trim) depends on: a
+    /// surrogate's transient dynamics held at their edge do not move it.
+    pub fn off_table_steady(&self, u: &Stick) -> OffTable {
+        self.surrogate_off_table(u, |s, q| s.off_table_steady(q))
+    }
+
+    /// `f` of the surrogate at the hub's query now (inside for the
+    /// blade-element rotor, which has no table).
+    fn surrogate_off_table(
+        &self,
+        u: &Stick,
+        f: impl Fn(&dyn RotorSurrogate, &HubQuery) -> OffTable,
+    ) -> OffTable {
         match &self.params.rotor_model {
             Rotor::BladeElement => OffTable::INSIDE,
             Rotor::Surrogate { surrogate, .. } => {
-                surrogate.off_table(&hub_query(&self.params, &self.state, u))
+                f(surrogate.as_ref(), &hub_query(&self.params, &self.state, u))
             }
         }
     }

@@ -29,6 +29,17 @@ impl OffTable {
         }
     }
 
+    /// The same axes numbered after `n` others, to join the axes of two
+    /// tables in one set (the first's bits stay, the second's move up).
+    /// The set holds eight axes, so `n` plus this table's axes stay within
+    /// eight.
+    pub fn after(self, n: u32) -> OffTable {
+        OffTable {
+            below: self.below << n,
+            above: self.above << n,
+        }
+    }
+
     /// For people, with the surrogate's axis names (`μz below its first
     /// node, θ0 above its last`); an axis without a name is given by number.
     pub fn describe(&self, axes: &[&str]) -> String {

@@ -155,6 +155,12 @@ pub trait RotorSurrogate: Send + Sync + std::fmt::Debug {
     fn off_table(&self, _q: &HubQuery) -> OffTable {
         OffTable::INSIDE
     }
+    /// Of those, the axes a steady state at `q` depends on. A trim is the
+    /// quasi-static answer; dynamics held at an edge (the flapping's,
+    /// identified at level trims) do not move it. By default all of them.
+    fn off_table_steady(&self, q: &HubQuery) -> OffTable {
+        self.off_table(q)
+    }
     /// Names of the table's axes, in [`OffTable`]'s bit order.
     fn table_axes(&self) -> &[&'static str] {
         &[]

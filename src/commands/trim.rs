@@ -152,7 +152,7 @@ fn point(p: &Params, t: &TrimResult) -> TrimPoint {
         (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     let mut tpp = [0.0; 3];
     let mut o = m.outputs(&u);
-    let off = m.off_table(&u);
+    let off = m.off_table_steady(&u);
     let off_table = off.any().then(|| off.describe(p.rotor_model.table_axes()));
     for _ in 0..spr {
         // The held model cannot diverge from a trim it has just produced; a
