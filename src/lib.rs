@@ -9,5 +9,6 @@ pub mod fly;
 pub mod history;
 pub mod plot;
 pub mod serve;
+pub mod stability;
 pub mod stats;
 pub mod watch;

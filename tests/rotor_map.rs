@@ -322,12 +322,37 @@ fn issue6_every_command_flies_the_map() {
         "--speeds",
         "0:7.5:2.5",
         "--envelope",
+        "--stability",
+        "60",
         "--json",
         check_json.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let c: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&check_json).unwrap()).unwrap();
+    // --stability: both linear models' phugoid and Dutch roll at 60 kt,
+    // each with its figures and a verdict, in the table and the JSON.
+    let st = &c["stability"][0];
+    assert_eq!(st["airspeed_kt"].as_f64(), Some(60.0), "{st}");
+    for (k, mode) in ["phugoid", "Dutch roll"].iter().enumerate() {
+        let m = &st["modes"][k];
+        assert_eq!(m["mode"].as_str(), Some(*mode), "{m}");
+        assert!(m["reference"]["period_s"].as_f64().is_some(), "{m}");
+        assert!(m["pass"].is_boolean(), "{m}");
+        let table = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            table.contains(&format!("   60  {mode:<10} period ")),
+            "{table}"
+        );
+    }
+    // A speed outside the model's range is refused before any work.
+    let o = rotorlab(&["rotor-map", "check", m, "--stability", "0,300"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--stability speeds must be between 0 and 250 kt, got 300"),
+        "{}",
+        stderr(&o)
+    );
     for (k, v) in q.trims.iter().take(4).enumerate() {
         let t = &c["trim"][k];
         assert_eq!(

@@ -45,10 +45,16 @@ fn first_out_s(resp: &rotor_check::ResponseAgreement) -> f64 {
 }
 
 fn check_at(map: &Path, speeds: &str, plots: Option<PathBuf>) -> CheckReport {
-    check_with(map, speeds, plots, false)
+    check_with(map, speeds, plots, false, None)
 }
 
-fn check_with(map: &Path, speeds: &str, plots: Option<PathBuf>, envelope: bool) -> CheckReport {
+fn check_with(
+    map: &Path,
+    speeds: &str,
+    plots: Option<PathBuf>,
+    envelope: bool,
+    stability: Option<&str>,
+) -> CheckReport {
     let a = CheckArgs {
         map: map.to_path_buf(),
         config: root().join("configs/psh.toml"),
@@ -57,6 +63,7 @@ fn check_with(map: &Path, speeds: &str, plots: Option<PathBuf>, envelope: bool) 
         seconds: 5.0,
         amplitude: None,
         envelope,
+        stability: stability.map(Into::into),
         json: None,
         plots,
         to_reference_top: false,
@@ -167,7 +174,8 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     // impulses inside at every size; the lateral step inside up to 0.3 in,
     // out at 0.4 in only in pitch, from 4.54 s, as the aircraft departs;
     // the doublet inside up to 0.5 in, out at 0.6 in from 3.47 s.
-    let env = check_with(&map, "0", None, true).envelope;
+    let with_more = check_with(&map, "0", None, true, Some("60,115"));
+    let env = with_more.envelope;
     let row = |name: &str| env.iter().find(|e| e.input == name).unwrap();
     for name in ["long-impulse", "lat-impulse"] {
         assert_eq!(row(name).inside_up_to_in, Some(1.0), "{:?}", row(name));
@@ -179,6 +187,36 @@ fn issue6_default_map_against_the_blade_element_rotor() {
     }
     let doublet = row("pedal-doublet");
     assert!(doublet.inside_up_to_in >= Some(0.5 - 1e-9), "{doublet:?}");
+    // The linear models' modes (`check --stability`), by the Part 60
+    // dynamic-stability bands. Measured (session 25): at 60 kt both the
+    // phugoid (ζ −0.078 against −0.064) and the Dutch roll inside; at
+    // 115 kt the Dutch roll inside (period 2.83 against 2.80 s) but the
+    // map's phugoid doubles in 5.8 s against the blade-element rotor's
+    // 12.0 s (ζ −0.309 against −0.173): its pitching moment's slopes in
+    // speed and in w, read across the stall's knee between the μ nodes
+    // at 112 and 127 kt (docs/ROTOR_MAP.md, *Linear models*). The check
+    // must say so.
+    let st = &with_more.stability;
+    let verdict = |kt: f64, mode: &str| {
+        let row = st.iter().find(|r| r.airspeed_kt == kt).unwrap();
+        let m = row.modes.iter().find(|m| m.mode == mode).unwrap();
+        eprintln!("{kt} kt {}", m.line());
+        (m.pass, m.reference, m.test)
+    };
+    assert_eq!(verdict(60.0, "phugoid").0, Some(true));
+    assert_eq!(verdict(60.0, "Dutch roll").0, Some(true));
+    assert_eq!(verdict(115.0, "Dutch roll").0, Some(true));
+    let (pass, be_phugoid, map_phugoid) = verdict(115.0, "phugoid");
+    assert_eq!(pass, Some(false));
+    let doubling = |m: Option<rotorlab::stability::ModeFigures>| {
+        m.filter(|m| m.unstable)
+            .and_then(|m| m.time_to_half_or_double_s)
+    };
+    let ratio = doubling(map_phugoid)
+        .zip(doubling(be_phugoid))
+        .map(|(m, b)| m / b);
+    assert!(ratio.is_some_and(|r| r < 0.75), "{ratio:?}");
+    assert!(!with_more.passed);
     // What `rotor-map build` keeps in the file: the same check, its level
     // trims every 2.5 kt up to the blade-element rotor's top level speed
     // (132.5 kt; it does not trim at 135). Measured: inside from hover to

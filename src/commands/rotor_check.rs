@@ -1,12 +1,13 @@
 //! `rotorlab rotor-map check`: judge a rotor map against the blade-element
 //! rotor it was built from, by the FAA Part 60 bands
 //! (`../shared/standards/sim-qualification-tolerances.md`, Table C2A):
-//! a level-flight trim sweep and the four standard responses.
+//! a level-flight trim sweep and the four standard responses; with
+//! `--stability`, the linear models' phugoid and Dutch roll too.
 
 use crate::bands::{self, outline, Band, Quantity, Traces};
 use crate::commands::response::{self, ResponseArgs};
 use crate::commands::rotor::RotorArgs;
-use crate::commands::trim::{parse_speeds, sweep, TrimPoint};
+use crate::commands::trim::{parse_speeds, parse_speeds_for, sweep, TrimPoint};
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use rotor_map::qualification::ENVELOPE_STEPS;
@@ -48,6 +49,12 @@ pub struct CheckArgs {
     /// stand in for the blade-element rotor in responses.
     #[arg(long)]
     pub envelope: bool,
+    /// Also linearise both models about their own level trims at these
+    /// speeds (kt: a list or `a:b:step`) and judge the map's phugoid and
+    /// Dutch roll by the Part 60 dynamic-stability bands (period; time to
+    /// half or double, or damping ratio).
+    #[arg(long)]
+    pub stability: Option<String>,
     /// Also write the report here (JSON).
     #[arg(long)]
     pub json: Option<PathBuf>,
@@ -87,6 +94,22 @@ pub struct ResponseAgreement {
     pub note: Option<String>,
 }
 
+/// The linear models' modes at one speed (`--stability`).
+#[derive(Debug, Clone, Serialize)]
+pub struct StabilityRow {
+    pub airspeed_kt: f64,
+    pub modes: Vec<crate::stability::ModeAgreement>,
+    /// Why there are no modes (a trim or linearisation that failed).
+    pub note: Option<String>,
+}
+
+impl StabilityRow {
+    /// Inside every band that judged it; a failed linearisation is out.
+    pub fn pass(&self) -> bool {
+        self.note.is_none() && self.modes.iter().all(|m| m.pass != Some(false))
+    }
+}
+
 /// How large a standard input the map follows inside the bands
 /// (`--envelope`).
 #[derive(Debug, Clone, Serialize)]
@@ -118,6 +141,8 @@ pub struct CheckReport {
     pub responses: Vec<ResponseAgreement>,
     /// Empty unless `--envelope` was asked for.
     pub envelope: Vec<EnvelopeRow>,
+    /// Empty unless `--stability` was asked for.
+    pub stability: Vec<StabilityRow>,
     pub passed: bool,
 }
 
@@ -291,6 +316,16 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         bail!("--amplitude must be a positive number of inches, got {x}");
     }
     let amplitude_in = a.amplitude.unwrap_or(response::STANDARD_AMPLITUDE_IN);
+    let stability_speeds = match &a.stability {
+        Some(list) => parse_speeds_for("--stability", list)?,
+        None => Vec::new(),
+    };
+    if let Some(kt) = stability_speeds
+        .iter()
+        .find(|kt| !(0.0..=250.0).contains(*kt))
+    {
+        bail!("--stability speeds must be between 0 and 250 kt, got {kt}");
+    }
     // Before the work, so that a folder that cannot be made costs nothing.
     if let Some(dir) = &a.plots {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -371,6 +406,11 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         }
         responses.push(agreement);
     }
+    let stability = if stability_speeds.is_empty() {
+        Vec::new()
+    } else {
+        stability(a, &be, &map, &stability_speeds, progress)?
+    };
     let envelope = if a.envelope {
         responses
             .iter()
@@ -382,10 +422,13 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     let report = CheckReport {
         map: a.map.display().to_string(),
         amplitude_in,
-        passed: trim.iter().all(|t| t.pass) && responses.iter().all(|r| r.pass),
+        passed: trim.iter().all(|t| t.pass)
+            && responses.iter().all(|r| r.pass)
+            && stability.iter().all(StabilityRow::pass),
         trim,
         responses,
         envelope,
+        stability,
     };
     if let Some(path) = &a.json {
         std::fs::write(path, serde_json::to_string_pretty(&report)? + "\n")
@@ -393,6 +436,56 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
     }
     Ok(report)
 }
+
+/// Both models linearised about their own level trims at each of
+/// `speeds`, their 6-DOF modes judged by the dynamic-stability bands.
+fn stability(
+    a: &CheckArgs,
+    be: &RotorArgs,
+    map: &RotorArgs,
+    speeds: &[f64],
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<StabilityRow>> {
+    use crate::commands::linearize::trim_and_linearize;
+    let pb = crate::commands::rotor::vehicle(&a.config, be)?;
+    let pm = crate::commands::rotor::vehicle(&a.config, map)?;
+    let modes = |p: &sim_core::Params, kt: f64| -> Result<Vec<sim_core::linear::Mode>> {
+        let (_, lm) = trim_and_linearize(p, kt, p.initial.altitude, STABILITY_AZIMUTHS)?;
+        let (ar, _, names) = lm.reduced(6)?;
+        let v = kt * sim_core::trim::KT_TO_FPS;
+        Ok(sim_core::linear::modes_with_rotor(
+            &ar,
+            v,
+            &names,
+            p.rotor.nominal_speed,
+        ))
+    };
+    let mut rows = Vec::new();
+    for &kt in speeds {
+        progress(&format!("linear models at {kt} kt"));
+        // The reference must linearise: a speed it cannot trim at is the
+        // user's to change. The map failing there is a failed row.
+        let reference = modes(&pb, kt).with_context(|| {
+            format!("the blade-element rotor at {kt} kt: choose other --stability speeds")
+        })?;
+        rows.push(match modes(&pm, kt) {
+            Ok(test) => StabilityRow {
+                airspeed_kt: kt,
+                modes: crate::stability::judge(&reference, &test),
+                note: None,
+            },
+            Err(e) => StabilityRow {
+                airspeed_kt: kt,
+                modes: Vec::new(),
+                note: Some(format!("the map's model does not linearise: {e:#}")),
+            },
+        });
+    }
+    Ok(rows)
+}
+
+/// Azimuths the linear models average over (the `linearize` default).
+const STABILITY_AZIMUTHS: usize = 24;
 
 /// The trim differences against airspeed, each panel with its band.
 fn plot_trim(path: &Path, trim: &[TrimAgreement]) -> Result<()> {
@@ -507,6 +600,23 @@ impl CheckReport {
                 s += &format!("    {}\n", b.line());
             }
         }
+        if !self.stability.is_empty() {
+            s += &format!(
+                "stability: 6-DOF linear models about each one's trim, blade-element / map (bands: period ±{:.0} %, the Dutch roll's or ±{} s; time to half or double ±{:.0} % or ζ ±{})\n",
+                100.0 * crate::stability::PERIOD_FRACTION,
+                crate::stability::DUTCH_ROLL_PERIOD_S,
+                100.0 * crate::stability::TIME_FRACTION,
+                crate::stability::DAMPING_RATIO,
+            );
+            for row in &self.stability {
+                if let Some(n) = &row.note {
+                    s += &format!("{:5.0}  OUT: {n}\n", row.airspeed_kt);
+                }
+                for m in &row.modes {
+                    s += &format!("{:5.0}  {}\n", row.airspeed_kt, m.line());
+                }
+            }
+        }
         if !self.envelope.is_empty() {
             s += &format!(
                 "envelope: each input flown at 1/{ENVELOPE_STEPS}, 2/{ENVELOPE_STEPS}, … of {} in until it leaves a band\n",
@@ -618,6 +728,7 @@ mod tests {
             seconds: 5.0,
             amplitude,
             envelope: false,
+            stability: None,
             json: None,
             plots: None,
             to_reference_top: false,

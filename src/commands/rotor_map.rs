@@ -189,6 +189,7 @@ pub fn qualify(
         seconds: 5.0,
         amplitude: None,
         envelope: true,
+        stability: None,
         json: None,
         plots: None,
         to_reference_top: true,

@@ -41,9 +41,14 @@ pub struct TrimArgs {
 
 /// Parse `0,60,115` or `a:b:step` (inclusive).
 pub fn parse_speeds(s: &str) -> Result<Vec<f64>> {
+    parse_speeds_for("--speeds", s)
+}
+
+/// [`parse_speeds`] for the option `flag`, which its errors name.
+pub fn parse_speeds_for(flag: &str, s: &str) -> Result<Vec<f64>> {
     let bad = |why: &str| {
         anyhow::anyhow!(
-            "--speeds `{s}`: {why} (expected a list like 0,60,115 or a range like 0:140:5)"
+            "{flag} `{s}`: {why} (expected a list like 0,60,115 or a range like 0:140:5)"
         )
     };
     let v: Vec<f64> = if s.contains(':') {
