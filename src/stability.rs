@@ -104,7 +104,7 @@ fn judge_mode(
         ));
     };
     let band = match mode {
-        "Dutch roll" => (PERIOD_FRACTION * r_period).max(DUTCH_ROLL_PERIOD_S),
+        m if m == JUDGED[1] => (PERIOD_FRACTION * r_period).max(DUTCH_ROLL_PERIOD_S),
         _ => PERIOD_FRACTION * r_period,
     };
     let Some(t) = test else {

@@ -81,9 +81,16 @@ fn eigs(a: &DMatrix<f64>) -> Vec<[f64; 2]> {
 
 /// A converged level-flight trim at `speed` (kt), or why there is none:
 /// shared by every command that starts from one.
+/// The level speeds (kt) a linear model may be asked for.
+pub const SPEED_RANGE_KT: std::ops::RangeInclusive<f64> = 0.0..=250.0;
+
 pub fn level_trim(p: &Params, speed: f64, altitude: f64) -> Result<TrimResult> {
-    if !(speed.is_finite() && (0.0..=250.0).contains(&speed)) {
-        bail!("--speed must be between 0 and 250 kt, got {speed}");
+    if !(speed.is_finite() && SPEED_RANGE_KT.contains(&speed)) {
+        bail!(
+            "--speed must be between {} and {} kt, got {speed}",
+            SPEED_RANGE_KT.start(),
+            SPEED_RANGE_KT.end()
+        );
     }
     if let Some(n) = crate::commands::rotor::level_trim_note(p, speed) {
         eprintln!("note: {n}");

@@ -320,11 +320,13 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         Some(list) => parse_speeds_for("--stability", list)?,
         None => Vec::new(),
     };
-    if let Some(kt) = stability_speeds
-        .iter()
-        .find(|kt| !(0.0..=250.0).contains(*kt))
-    {
-        bail!("--stability speeds must be between 0 and 250 kt, got {kt}");
+    let range = crate::commands::linearize::SPEED_RANGE_KT;
+    if let Some(kt) = stability_speeds.iter().find(|kt| !range.contains(*kt)) {
+        bail!(
+            "--stability speeds must be between {} and {} kt, got {kt}",
+            range.start(),
+            range.end()
+        );
     }
     // Before the work, so that a folder that cannot be made costs nothing.
     if let Some(dir) = &a.plots {
