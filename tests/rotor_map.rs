@@ -520,6 +520,54 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         stderr(&o)
     );
     assert!(o.stdout.is_empty());
+    // --dw: the same trim displaced in w. Air up through the disc (w > 0,
+    // body axes) lowers μz by dw / ΩR and raises the thrust, in the map as
+    // in the blade-element rotor.
+    let value = |s: &str, name: &str| -> (f64, f64) {
+        let r: Vec<f64> = s
+            .lines()
+            .find(|l| l.starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("no {name} in {s}"))
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        (r[0], r[1])
+    };
+    let mu_z = |s: &str| -> f64 {
+        let l = s.lines().next().unwrap();
+        l.split("μz ")
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let at = |dw: &str| {
+        let o = probe(&["--threshold-pct", "0", &format!("--dw={dw}")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let (s0, s5) = (at("0"), at("5"));
+    assert!(
+        s5.contains("blade-element trim at 60 kt with w +5 ft/s sits at"),
+        "{s5}"
+    );
+    let tip_speed = 650.0; // ft/s, PSH: Ω 21.67 rad/s × R 30 ft
+    let d_mu_z = mu_z(&s5) - mu_z(&s0);
+    assert!((d_mu_z + 5.0 / tip_speed).abs() < 0.002, "Δμz {d_mu_z}");
+    let (t0, t5) = (value(&s0, "thrust_lb"), value(&s5, "thrust_lb"));
+    assert!(
+        t5.0 > t0.0 + 500.0 && t5.1 > t0.1 + 500.0,
+        "{t0:?} → {t5:?}"
+    );
+    for bad in ["nan", "80"] {
+        let o = probe(&[&format!("--dw={bad}")]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains("--dw"), "{}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
 }
 
 /// `rotor-map COMMAND MAP --speed SPEED` exits with code 1, says `why`,

@@ -12,6 +12,9 @@ use sim_core::trim::trimmed_model;
 use sim_core::Stick;
 use std::path::PathBuf;
 
+/// The largest `--dw` taken: past it the query leaves the table's μz range.
+const MAX_DW_FT_S: f64 = 50.0;
+
 /// The table's axes, in its order.
 const AXES: [&str; 4] = ["μ", "μz", "θ0", "B1s"];
 
@@ -33,6 +36,11 @@ pub struct ProbeArgs {
     /// a large interpolation error comes from.
     #[arg(long)]
     pub corners: Option<String>,
+    /// Probe the trim displaced by this much normal velocity w (ft/s,
+    /// body axes; positive down): the map against the solved rotor off the
+    /// trim line, where a derivative such as M_w is read.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub dw: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -54,6 +62,8 @@ pub struct ProbeValue {
 #[derive(Debug, Clone, Serialize)]
 pub struct ProbeReport {
     pub airspeed_kt: f64,
+    /// The normal velocity added to the trim before probing (ft/s).
+    pub dw_ft_s: f64,
     /// (μ, μz, θ0, B1s_w) of the trim on the map's axes.
     pub coordinates: [f64; 4],
     /// Where in its cell the trim lies: per axis the low node's index and
@@ -66,6 +76,12 @@ pub struct ProbeReport {
 }
 
 pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
+    if !a.dw.is_finite() || a.dw.abs() > MAX_DW_FT_S {
+        anyhow::bail!(
+            "--dw {} is not a displacement of the normal velocity within ±{MAX_DW_FT_S} ft/s",
+            a.dw
+        );
+    }
     if let Some(n) = &a.corners {
         if !names().contains(n) {
             anyhow::bail!(
@@ -83,7 +99,9 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let t = level_trim(&be, a.speed, be.initial.altitude)
         .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
     let m = trimmed_model(&be, &t);
-    let q = sim_core::surrogate::hub_query(m.params(), m.state(), &Stick::default());
+    let mut state = m.state().clone();
+    state.x[sim_core::state::VEL + 2] += a.dw;
+    let q = sim_core::surrogate::hub_query(m.params(), &state, &Stick::default());
     let x = map.coordinates(&q);
     let interp = map.interpolate(x);
     let reference = rotor_map::build::reference(&be, x, rotor_map::build::Method::Shoot)?;
@@ -131,6 +149,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         .collect();
     Ok(ProbeReport {
         airspeed_kt: a.speed,
+        dw_ft_s: a.dw,
         coordinates: x,
         cell: cells,
         cell_nodes: std::array::from_fn(|d| {
@@ -158,8 +177,13 @@ impl ProbeReport {
         let x = self.coordinates;
         let c = self.cell;
         let mut s = format!(
-            "blade-element trim at {} kt sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
+            "blade-element trim at {} kt{} sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
             self.airspeed_kt,
+            if self.dw_ft_s == 0.0 {
+                String::new()
+            } else {
+                format!(" with w {:+} ft/s", self.dw_ft_s)
+            },
             x[0],
             x[1],
             x[2].to_degrees(),
