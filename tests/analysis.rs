@@ -3,14 +3,14 @@
 //! (`../shared/standards/sim-qualification-tolerances.md`), Bode exactness.
 
 use rotorlab::commands::response::{simulate, InputKind, ResponseArgs};
+use rotorlab::commands::rotor::TrimPointArgs;
 use std::path::PathBuf;
 
 fn args(input: InputKind) -> ResponseArgs {
     ResponseArgs {
-        rotor: Default::default(),
-        config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
-        speed: 115.0,
-        altitude_ft: None,
+        point: TrimPointArgs::thesis(
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
+        ),
         input,
         amplitude: None,
         delay: None,
@@ -101,9 +101,9 @@ fn bode_of_a_known_second_order_system_is_exact() {
 fn sweep_identification_matches_the_linear_model_in_the_handling_band() {
     use rotorlab::commands::freq::{compute, FreqArgs, InputAxis, Output};
     let a = FreqArgs {
-        rotor: Default::default(),
-        config: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
-        speed: 115.0,
+        point: TrimPointArgs::thesis(
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/psh.toml"),
+        ),
         input: InputAxis::Lon,
         output: Output::Theta,
         dof: 10,

@@ -1,5 +1,6 @@
 //! Each analysis command runs end to end and writes readable files.
 
+use rotorlab::commands::rotor::TrimPointArgs;
 use std::path::PathBuf;
 
 fn config() -> PathBuf {
@@ -60,10 +61,7 @@ fn trim_writes_json_csv_and_svg() {
 fn linearize_response_and_freq_write_their_files() {
     let d = dir("lin");
     let lin = rotorlab::commands::linearize::LinearizeArgs {
-        rotor: Default::default(),
-        config: config(),
-        speed: 115.0,
-        altitude_ft: None,
+        point: TrimPointArgs::thesis(config()),
         dof: 6,
         azimuths: 24,
         out: d.join("lin.json"),
@@ -88,10 +86,7 @@ fn linearize_response_and_freq_write_their_files() {
 
     use rotorlab::commands::response::{run, InputKind, ResponseArgs};
     let r = ResponseArgs {
-        rotor: Default::default(),
-        config: config(),
-        speed: 115.0,
-        altitude_ft: None,
+        point: TrimPointArgs::thesis(config()),
         input: InputKind::PedalDoublet,
         amplitude: None,
         delay: None,
@@ -114,9 +109,7 @@ fn linearize_response_and_freq_write_their_files() {
 
     use rotorlab::commands::freq::{FreqArgs, InputAxis, Output};
     let f = FreqArgs {
-        rotor: Default::default(),
-        config: config(),
-        speed: 115.0,
+        point: TrimPointArgs::thesis(config()),
         input: InputAxis::Lat,
         output: Output::Phi,
         dof: 6,

@@ -54,11 +54,7 @@ impl Output {
 #[derive(Debug, Clone, clap::Args)]
 pub struct FreqArgs {
     #[command(flatten)]
-    pub rotor: crate::commands::rotor::RotorArgs,
-    #[arg(long, default_value = "configs/psh.toml")]
-    pub config: PathBuf,
-    #[arg(long, default_value_t = 115.0)]
-    pub speed: f64,
+    pub point: crate::commands::rotor::TrimPointArgs,
     #[arg(long, value_enum, default_value = "lon")]
     pub input: InputAxis,
     #[arg(long, value_enum, default_value = "theta")]
@@ -90,8 +86,8 @@ pub fn compute(a: &FreqArgs) -> Result<FreqResult> {
     if !(a.sweep_s.is_finite() && (30.0..=3600.0).contains(&a.sweep_s)) {
         bail!("--sweep-s must be between 30 and 3600 s, got {}", a.sweep_s);
     }
-    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
-    let (t, lm) = trim_and_linearize(&p, a.speed, p.initial.altitude, 24)?;
+    let (p, altitude) = a.point.vehicle()?;
+    let (t, lm) = trim_and_linearize(&p, a.point.speed, altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;
     let axis = match a.input {
         InputAxis::Lon => Axis::Lon,
@@ -210,7 +206,7 @@ fn plot(path: &std::path::Path, a: &FreqArgs, r: &FreqResult) -> Result<FreqResu
     let label = format!("{} / {:?} stick", a.output.label(), a.input);
     panels(
         path,
-        &format!("Frequency response {label} at {} kt", a.speed),
+        &format!("Frequency response {label} at {} kt", a.point.speed),
         "frequency log10(ω / 1 rad/s)",
         &[
             Panel {

@@ -14,14 +14,7 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, clap::Args)]
 pub struct LinearizeArgs {
     #[command(flatten)]
-    pub rotor: crate::commands::rotor::RotorArgs,
-    #[arg(long, default_value = "configs/psh.toml")]
-    pub config: PathBuf,
-    /// Equivalent airspeed of the trim (kt).
-    #[arg(long, default_value_t = 115.0)]
-    pub speed: f64,
-    #[arg(long)]
-    pub altitude_ft: Option<f64>,
+    pub point: crate::commands::rotor::TrimPointArgs,
     /// Degrees of freedom of the reduced model: 6, 10, 11, 12 or 15.
     #[arg(long, default_value_t = 6)]
     pub dof: usize,
@@ -125,11 +118,10 @@ pub fn trim_and_linearize(
 }
 
 pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
-    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
-    let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
-    let (t, lm) = trim_and_linearize(&p, a.speed, altitude, a.azimuths)?;
+    let (p, altitude) = a.point.vehicle()?;
+    let (t, lm) = trim_and_linearize(&p, a.point.speed, altitude, a.azimuths)?;
     let (ar, br, names) = lm.reduced(a.dof)?;
-    let speed_fps = a.speed * KT_TO_FPS;
+    let speed_fps = a.point.speed * KT_TO_FPS;
     let ms = if a.dof == 0 {
         vec![]
     } else {
@@ -137,8 +129,8 @@ pub fn run(a: &LinearizeArgs) -> Result<LinearOut> {
     };
     let inputs: Vec<String> = INPUTS.iter().map(|s| s.to_string()).collect();
     let out = LinearOut {
-        config: a.config.display().to_string(),
-        airspeed_kt: a.speed,
+        config: a.point.config.display().to_string(),
+        airspeed_kt: a.point.speed,
         altitude_ft: altitude,
         trim_pitch_deg: t.pitch.to_degrees(),
         trim_roll_deg: t.roll.to_degrees(),

@@ -66,13 +66,7 @@ pub enum InputKind {
 #[derive(Debug, Clone, clap::Args)]
 pub struct ResponseArgs {
     #[command(flatten)]
-    pub rotor: crate::commands::rotor::RotorArgs,
-    #[arg(long, default_value = "configs/psh.toml")]
-    pub config: PathBuf,
-    #[arg(long, default_value_t = 115.0)]
-    pub speed: f64,
-    #[arg(long)]
-    pub altitude_ft: Option<f64>,
+    pub point: crate::commands::rotor::TrimPointArgs,
     #[arg(long, value_enum)]
     pub input: InputKind,
     /// Input amplitude (in); default 1 in (the thesis's tests). Negative
@@ -215,7 +209,7 @@ pub const COLUMNS: [&str; 9] = [
 ];
 
 pub fn simulate(a: &ResponseArgs) -> Result<Response> {
-    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
+    let p = crate::commands::rotor::vehicle(&a.point.config, &a.point.rotor)?;
     simulate_vehicle(&p, a)
 }
 
@@ -228,13 +222,13 @@ pub fn response_note(p: &Params, a: &ResponseArgs) -> Option<String> {
     };
     let input = clap::ValueEnum::to_possible_value(&a.input)?;
     let amplitude = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
-    surrogate.response_note(input.get_name(), a.speed, amplitude)
+    surrogate.response_note(input.get_name(), a.point.speed, amplitude)
 }
 
 /// [`simulate`] on a vehicle already read.
 pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
-    let altitude = a.altitude_ft.unwrap_or(p.initial.altitude);
-    let (t, lm) = trim_and_linearize(p, a.speed, altitude, 24)?;
+    let altitude = a.point.altitude_ft.unwrap_or(p.initial.altitude);
+    let (t, lm) = trim_and_linearize(p, a.point.speed, altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;
     let mut m = sim_core::trim::trimmed_model(p, &t);
     let mut unforced = sim_core::trim::trimmed_model(p, &t);
@@ -327,7 +321,7 @@ pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
 }
 
 pub fn run(a: &ResponseArgs) -> Result<Response> {
-    let p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
+    let p = crate::commands::rotor::vehicle(&a.point.config, &a.point.rotor)?;
     if let Some(n) = response_note(&p, a) {
         eprintln!("note: {n}");
     }
@@ -394,7 +388,7 @@ fn plot(path: &std::path::Path, a: &ResponseArgs, r: &Response) -> Result<()> {
         &format!(
             "{} input at {} kt: nonlinear against linear",
             r.axis.name(),
-            a.speed
+            a.point.speed
         ),
         "time (s)",
         &[

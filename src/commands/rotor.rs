@@ -13,6 +13,42 @@ pub struct RotorArgs {
     pub rotor: Vec<String>,
 }
 
+/// Where an analysis command trims: the vehicle, its rotor and the level
+/// flight condition. Shared by `linearize`, `response` and `freq`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct TrimPointArgs {
+    #[command(flatten)]
+    pub rotor: RotorArgs,
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// Equivalent airspeed of the level trim (kt).
+    #[arg(long, default_value_t = 115.0)]
+    pub speed: f64,
+    /// Altitude of the trim (ft); default the config's initial altitude.
+    #[arg(long)]
+    pub altitude_ft: Option<f64>,
+}
+
+impl TrimPointArgs {
+    /// The thesis's point, 115 kt at the config's altitude, for `config`
+    /// on the blade-element rotor.
+    pub fn thesis(config: PathBuf) -> TrimPointArgs {
+        TrimPointArgs {
+            rotor: RotorArgs::default(),
+            config,
+            speed: 115.0,
+            altitude_ft: None,
+        }
+    }
+
+    /// The vehicle with its chosen rotor, and the trim's altitude (ft).
+    pub fn vehicle(&self) -> Result<(Params, f64)> {
+        let p = vehicle(&self.config, &self.rotor)?;
+        let altitude = self.altitude_ft.unwrap_or(p.initial.altitude);
+        Ok((p, altitude))
+    }
+}
+
 /// The rotor a command line asked for.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum RotorChoice {

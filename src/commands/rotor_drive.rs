@@ -7,7 +7,7 @@
 
 use crate::commands::linearize::level_trim;
 use crate::commands::response::{shape_for, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN};
-use crate::commands::rotor::{vehicle, RotorArgs};
+use crate::commands::rotor::{vehicle, RotorArgs, TrimPointArgs};
 use crate::plot::{panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
@@ -167,10 +167,10 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
     let dt = be.dt();
     let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
     let response = ResponseArgs {
-        rotor: RotorArgs::default(),
-        config: a.config.clone(),
-        speed: a.speed,
-        altitude_ft: None,
+        point: TrimPointArgs {
+            speed: a.speed,
+            ..TrimPointArgs::thesis(a.config.clone())
+        },
         input: a.input,
         amplitude: a.amplitude,
         delay: None,

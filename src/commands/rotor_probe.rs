@@ -99,7 +99,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let t = level_trim(&be, a.speed, be.initial.altitude)
         .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
     let m = trimmed_model(&be, &t);
-    let mut state = m.state().clone();
+    let mut state = *m.state();
     state.x[sim_core::state::VEL + 2] += a.dw;
     let q = sim_core::surrogate::hub_query(m.params(), &state, &Stick::default());
     let x = map.coordinates(&q);
