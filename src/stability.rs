@@ -22,6 +22,14 @@ pub const TIME_FRACTION: f64 = 0.10;
 /// Damping ratio band, the alternative to the time band.
 pub const DAMPING_RATIO: f64 = 0.02;
 
+/// The window (s) Table C2A flies a non-periodic mode over ("±3° pitch
+/// and ±5 kt over 20 s"). A mode that does not complete half a cycle in
+/// it (period over twice this) shows no oscillation in any flown test, so
+/// it is non-periodic there, whatever its eigenvalue's imaginary part:
+/// near hover PSH's "Dutch roll" has ζ 0.95–0.99 and periods of 70–340 s,
+/// where the period moves by a factor of two for a change of 0.007 in ζ.
+pub const NON_PERIODIC_WINDOW_S: f64 = 20.0;
+
 /// The modes the bands judge, by the names `sim_core::linear` gives them.
 pub const JUDGED: [&str; 2] = ["phugoid", "Dutch roll"];
 
@@ -103,6 +111,11 @@ fn judge_mode(
             "the reference's {mode} is non-periodic: its bands are on a flown time history"
         ));
     };
+    if r_period > 2.0 * NON_PERIODIC_WINDOW_S {
+        return unjudged(format!(
+            "the reference's {mode}, period {r_period:.0} s, completes less than half a cycle in {NON_PERIODIC_WINDOW_S} s: non-periodic, its bands are on a flown time history"
+        ));
+    }
     let band = match mode {
         m if m == JUDGED[1] => (PERIOD_FRACTION * r_period).max(DUTCH_ROLL_PERIOD_S),
         _ => PERIOD_FRACTION * r_period,
@@ -273,6 +286,26 @@ mod tests {
             .note
             .as_deref()
             .is_some_and(|n| n.contains("non-periodic")));
+        // Nor is one that completes less than half a cycle in the 20 s a
+        // non-periodic mode is flown over (PSH's at 10 kt: period 171 s,
+        // ζ 0.991; the map's 344 s, ζ 0.998).
+        let slow = [be[0].clone(), mode("Dutch roll", -0.0581, 0.0366)];
+        let near = [be[0].clone(), mode("Dutch roll", -0.0582, 0.0183)];
+        let a = &judge(&slow, &near)[1];
+        assert_eq!((a.pass, a.period_band_s), (None, None));
+        assert!(
+            a.note
+                .as_deref()
+                .is_some_and(|n| n.contains("less than half a cycle")),
+            "{:?}",
+            a.note
+        );
+        // At 40 s it is still judged.
+        let forty = [
+            be[0].clone(),
+            mode("Dutch roll", -0.05, 2.0 * std::f64::consts::PI / 40.0),
+        ];
+        assert_eq!(judge(&forty, &forty)[1].pass, Some(true));
         // A time to double is not compared with a time to half.
         let stable = [mode("phugoid", -0.0578, 0.3298), be[1].clone()];
         let a = &judge(&be, &stable)[0];

@@ -738,3 +738,43 @@ fn with_json(args: &[&str], json: &Path) -> (serde_json::Value, String) {
     let text = std::fs::read_to_string(json).unwrap();
     (serde_json::from_str(&text).unwrap(), stderr(&o))
 }
+
+/// Format 7: the hover trim goes on the trim line in the forward-flight
+/// wind frame, so the shear's longitudinal cyclic runs on from hover into
+/// forward flight. Before, hover sat at B1s_w −4.96° (the shaft frame)
+/// and every forward trim in the frame turned by 180° (+3.38° at this
+/// map's next μ node, 19 kt): a jump of 8.3° across the first μ cell.
+#[test]
+fn issue6_the_hover_trim_joins_the_forward_trims_on_the_grid() {
+    let map = coarse_map("hover_frame", "5");
+    let m = rotor_map::file::read(&map).unwrap();
+    let shear = &m.header.axes.shear;
+    let (hover, next) = (shear[0][2].to_degrees(), shear[1][2].to_degrees());
+    assert!(hover > 0.0 && next > 0.0, "{hover}° then {next}°");
+    assert!((hover - next).abs() < 3.0, "{hover}° then {next}°");
+    // Between them, near hover, the map agrees with the solved rotor.
+    let o = rotorlab(&[
+        "rotor-map",
+        "probe",
+        map.to_str().unwrap(),
+        "--speed",
+        "1",
+        "--threshold-pct",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    let row: Vec<f64> = s
+        .lines()
+        .find(|l| l.starts_with("moment_y_ftlb "))
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert!(
+        (row[0] - row[1]).abs() < 1e-3 * row[1].abs(),
+        "pitching moment at 1 kt: map {} against {}",
+        row[0],
+        row[1]
+    );
+}
