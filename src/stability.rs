@@ -289,8 +289,8 @@ mod tests {
         // Nor is one that completes less than half a cycle in the 20 s a
         // non-periodic mode is flown over (PSH's at 10 kt: period 171 s,
         // ζ 0.991; the map's 344 s, ζ 0.998).
-        let slow = [be[0].clone(), mode("Dutch roll", -0.0581, 0.0366)];
-        let near = [be[0].clone(), mode("Dutch roll", -0.0582, 0.0183)];
+        let slow = [be[0].clone(), mode("Dutch roll", -0.2656, 0.03664)];
+        let near = [be[0].clone(), mode("Dutch roll", -0.2784, 0.01824)];
         let a = &judge(&slow, &near)[1];
         assert_eq!((a.pass, a.period_band_s), (None, None));
         assert!(
