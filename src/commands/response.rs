@@ -227,7 +227,7 @@ pub fn response_note(p: &Params, a: &ResponseArgs) -> Option<String> {
 
 /// [`simulate`] on a vehicle already read.
 pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
-    let altitude = a.point.altitude_ft.unwrap_or(p.initial.altitude);
+    let altitude = a.point.altitude(p);
     let (t, lm) = trim_and_linearize(p, a.point.speed, altitude, 24)?;
     let (ar, br, _) = lm.reduced(a.dof)?;
     let mut m = sim_core::trim::trimmed_model(p, &t);

@@ -44,8 +44,14 @@ impl TrimPointArgs {
     /// The vehicle with its chosen rotor, and the trim's altitude (ft).
     pub fn vehicle(&self) -> Result<(Params, f64)> {
         let p = vehicle(&self.config, &self.rotor)?;
-        let altitude = self.altitude_ft.unwrap_or(p.initial.altitude);
+        let altitude = self.altitude(&p);
         Ok((p, altitude))
+    }
+
+    /// The trim's altitude (ft) for vehicle `p`: `--altitude-ft`, else
+    /// the config's initial altitude.
+    pub fn altitude(&self, p: &Params) -> f64 {
+        self.altitude_ft.unwrap_or(p.initial.altitude)
     }
 }
 
