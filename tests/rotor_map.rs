@@ -17,6 +17,12 @@ fn coarse_map(test: &str, resolution: &str) -> PathBuf {
     build_map(test, resolution, &["--no-qualify"])
 }
 
+/// The coarsest map measured to trim PSH at the default 115 kt from the
+/// config's guess, for tests that fly there: 9 μ nodes (the stall's knee
+/// in μ is what a 5-node map cannot trim across, ROTOR_MAP.md *Known
+/// limits*), 5 on each other axis; 1,125 nodes in about 7 s.
+const COARSE_115: &str = "9,5,5,5";
+
 fn build_map(test: &str, resolution: &str, extra: &[&str]) -> PathBuf {
     let out = tmp(test, "coarse.rmap");
     let mut args = vec![
@@ -129,10 +135,10 @@ fn issue6_bad_map_files_are_refused_by_name_and_reason() {
 
 #[test]
 fn issue6_every_command_flies_the_map() {
-    // 5 nodes per axis: on maps of 6 to 8 nodes the 110–120 kt trims stall
-    // in their line search (docs/ROTOR_MAP.md, *Known limits*).
-    // Qualified, as `rotor-map build` is by default.
-    let map = build_map("every", "5", &[]);
+    // 9 μ nodes, 5 on each other axis (COARSE_115): the coarsest map
+    // measured to trim at the default 115 kt (docs/ROTOR_MAP.md, *Known
+    // limits*). Qualified, as `rotor-map build` is by default.
+    let map = build_map("every", COARSE_115, &[]);
     let m = map.to_str().unwrap();
     let csv_be = tmp("every", "be.csv");
     let csv_map = tmp("every", "map.csv");
@@ -143,9 +149,10 @@ fn issue6_every_command_flies_the_map() {
         }
         let o = rotorlab(&a);
         assert!(o.status.success(), "{}", stderr(&o));
-        // The 5-node map's qualification found its level trims inside the
-        // bands only near hover (to 2.5 kt; measured): a run trimmed at the
-        // default 115 kt is told so, a blade-element run is not.
+        // This map's qualification found its level trims inside the bands
+        // from hover to 97.5 kt (measured; it does not trim at 100 kt in
+        // the check's sweep): a run trimmed at the default 115 kt is told
+        // so, a blade-element run is not.
         assert_eq!(
             stderr(&o).contains(
                 "note: the map's qualification found its level trims inside the FAA bands from hover to"
@@ -276,13 +283,13 @@ fn issue6_every_command_flies_the_map() {
         stderr(&o)
     );
     // `info` says what the map carries: the flap dynamics identified at the
-    // level trims of its μ nodes (0, 0.05, 0.14, 0.26; the 0.4 one does
-    // not trim) and at the fastest level trim short of it (μ 0.342), each
-    // with its loadings.
+    // level trims of its μ nodes (0, 0.018, 0.05, … 0.327; the 0.4 one
+    // does not trim) and at the fastest level trim short of it (μ 0.344),
+    // each with its loadings.
     let o = rotorlab(&["rotor-map", "info", m]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(s.contains(": 5 level trims, μ 0.000 to 0.34"), "{s}");
+    assert!(s.contains(": 9 level trims, μ 0.000 to 0.344"), "{s}");
     // ... and what its build's qualification found, kept in the file: the
     // check's level trims every 2.5 kt to the blade-element rotor's top
     // level speed, and the four responses, each verdict the one `rotor-map
@@ -621,7 +628,7 @@ fn issue6_instant_sets_each_answer_at_once_beside_settled() {
 fn issue6_a_flight_beyond_the_table_is_named() {
     // The map clamps at its edges; a run that goes there says so, naming
     // the axes, and one that stays inside says nothing.
-    let map = coarse_map("beyond", "5");
+    let map = coarse_map("beyond", COARSE_115);
     let m = map.to_str().unwrap();
     let sim = |extra: &[&str]| {
         let mut a = vec!["sim", "--duration", "0.5", "--rotor", "map", m];
@@ -737,4 +744,44 @@ fn with_json(args: &[&str], json: &Path) -> (serde_json::Value, String) {
     assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     let text = std::fs::read_to_string(json).unwrap();
     (serde_json::from_str(&text).unwrap(), stderr(&o))
+}
+
+/// Format 7: the hover trim goes on the trim line in the forward-flight
+/// wind frame, so the shear's longitudinal cyclic runs on from hover into
+/// forward flight. Before, hover sat at B1s_w −4.96° (the shaft frame)
+/// and every forward trim in the frame turned by 180° (+3.38° at this
+/// map's next μ node, 19 kt): a jump of 8.3° across the first μ cell.
+#[test]
+fn issue6_the_hover_trim_joins_the_forward_trims_on_the_grid() {
+    let map = coarse_map("hover_frame", "5");
+    let m = rotor_map::file::read(&map).unwrap();
+    let shear = &m.header.axes.shear;
+    let (hover, next) = (shear[0][2].to_degrees(), shear[1][2].to_degrees());
+    assert!(hover > 0.0 && next > 0.0, "{hover}° then {next}°");
+    assert!((hover - next).abs() < 3.0, "{hover}° then {next}°");
+    // Between them, near hover, the map agrees with the solved rotor.
+    let o = rotorlab(&[
+        "rotor-map",
+        "probe",
+        map.to_str().unwrap(),
+        "--speed",
+        "1",
+        "--threshold-pct",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    let row: Vec<f64> = s
+        .lines()
+        .find(|l| l.starts_with("moment_y_ftlb "))
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    assert!(
+        (row[0] - row[1]).abs() < 1e-3 * row[1].abs(),
+        "pitching moment at 1 kt: map {} against {}",
+        row[0],
+        row[1]
+    );
 }

@@ -33,7 +33,10 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// 6: values stored as f32, the precision the table has in memory (they
 ///    were f32 widened to f64: half of every file was zeros' worth of
 ///    mantissa). The same map, bit for bit, in half the file.
-pub const FORMAT_VERSION: u32 = 6;
+/// 7: the hover trim put on the trim line in the forward-flight wind frame
+///    ([`crate::map::FORWARD`]): the shear's cyclic no longer flips sign
+///    across the first μ cell, so the table's nodes there moved.
+pub const FORMAT_VERSION: u32 = 7;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {

@@ -233,8 +233,19 @@ enum Needed {
     Dynamics,
 }
 
+/// The wind frame's direction (cos β, sin β) where the hub has no
+/// in-plane airspeed to give it one: that of forward flight, in which the
+/// hub moves along shaft −x (shaft x points aft). Every direction is the
+/// same to an axisymmetric rotor at μ = 0, but the grid's shear is not:
+/// the hover trim goes on the trim line in this frame, so that its
+/// longitudinal cyclic in wind axes joins the forward-flight trims'
+/// (+4.96° at hover, +4.78° at the next μ node for PSH) instead of
+/// flipping sign across the first μ cell (−4.96°, format 6 and before).
+pub const FORWARD: (f64, f64) = (-1.0, 0.0);
+
 /// A query in the hub-wind frame: the shaft axes turned about the shaft
-/// until the hub's in-plane airspeed lies along +x.
+/// until the hub's in-plane airspeed lies along +x ([`FORWARD`] where it
+/// has none).
 #[derive(Debug, Clone, Copy)]
 pub struct WindFrame {
     /// cos β, sin β of the wind's direction in the shaft plane.
@@ -253,7 +264,7 @@ impl WindFrame {
         let (c, s) = if v_xy > 1e-9 {
             (v.x / v_xy, v.y / v_xy)
         } else {
-            (1.0, 0.0)
+            FORWARD
         };
         // Shaft → wind axes is a turn by −β.
         let (a_w, b_w) = turn(q.a1s, q.b1s, c, -s);
