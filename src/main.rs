@@ -110,6 +110,10 @@ fn main() -> Result<()> {
             let r = rotorlab::commands::rotor_instant::run(&a)?;
             print!("{}", r.table());
         }
+        Command::RotorMap(rotor_map::RotorMapCommand::Settled(a)) => {
+            let r = rotorlab::commands::rotor_settled::run(&a)?;
+            print!("{}", r.table());
+        }
         Command::RotorMap(rotor_map::RotorMapCommand::Info(a)) => {
             println!("{}", rotor_map::info(&a)?);
         }

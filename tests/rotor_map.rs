@@ -785,3 +785,60 @@ fn issue6_the_hover_trim_joins_the_forward_trims_on_the_grid() {
         row[1]
     );
 }
+
+/// `rotor-map settled` holds the body at states of the blade-element
+/// flight, each departure from trim alone and together, and lets both
+/// rotors settle there.
+#[test]
+fn issue6_settled_parts_split_a_flown_state_by_departure() {
+    let map = coarse_map("settled", "5");
+    let json = tmp("settled", "settled.json");
+    let (j, _) = with_json(
+        &[
+            "rotor-map",
+            "settled",
+            map.to_str().unwrap(),
+            "--at",
+            "0,0.5",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        &json,
+    );
+    let states = j["states"].as_array().unwrap();
+    assert_eq!(states.len(), 2, "{j}");
+    let part = |s: &serde_json::Value, name: &str, rotor: &str, k: usize| {
+        s["parts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["part"] == name)
+            .and_then(|p| p[rotor][k].as_f64())
+            .unwrap()
+    };
+    // At t = 0 the state is the trim's: every increment of both rotors is
+    // the trim's own settled answer less itself, exactly.
+    for rotor in ["blade_element", "map"] {
+        for p in states[0]["parts"].as_array().unwrap() {
+            for k in 0..6 {
+                assert_eq!(p[rotor][k].as_f64(), Some(0.0), "{rotor} {p}");
+            }
+        }
+    }
+    // At 0.5 s of the lateral step, with the stick still held: the roll
+    // rate's part less the stick's, over the roll rate, is the settled roll
+    // damping L_p (`rotor-map instant` at 115 kt: −6.58 /s).
+    let s = &states[1];
+    let dp = s["departures"][3].as_f64().unwrap();
+    assert!(dp > 0.2, "{s}");
+    let l_p = (part(s, "p", "blade_element", 3) - part(s, "stick", "blade_element", 3)) / dp;
+    assert!((-7.5..-5.5).contains(&l_p), "L_p {l_p} /s");
+    // A bad time is refused before any work.
+    let o = rotorlab(&["rotor-map", "settled", map.to_str().unwrap(), "--at", "NaN"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--at times must be between 0 and 60 s, got NaN"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -15,6 +15,7 @@
 use crate::controls::Stick;
 use crate::dynamics::BodyMode;
 use crate::model::Model;
+use crate::settled_parts::settled;
 use crate::state::{RATE, VEL};
 
 /// An input whose answer is measured, per unit.
@@ -141,19 +142,8 @@ pub fn answer(model: &Model, input: Input, revs: usize) -> Result<Answer, Instan
     }
     let settle = |d: f64| -> Result<Accelerations, InstantError> {
         let mut m = model.clone();
-        m.set_body_mode(BodyMode::Held);
         let u = input.apply(&mut m, d);
-        let mut mean = [0.0; 6];
-        for n in 0..(revs + 1) * spr {
-            if n >= revs * spr {
-                let a = m.outputs(&u).accelerations();
-                for k in 0..6 {
-                    mean[k] += a[k] / spr as f64;
-                }
-            }
-            m.step(&u).map_err(|_| InstantError::Diverged(input))?;
-        }
-        Ok(mean)
+        settled(&m, &u, revs, input.name()).map_err(|_| InstantError::Diverged(input))
     };
     let (up, down) = (settle(h)?, settle(-h)?);
     let settled = std::array::from_fn(|k| (up[k] - down[k]) / (2.0 * h));

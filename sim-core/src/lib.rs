@@ -46,6 +46,7 @@ pub mod quantity;
 pub mod rotor;
 pub mod rotor_model;
 pub mod section;
+pub mod settled_parts;
 pub mod spectral;
 pub mod stabilizer;
 pub mod state;

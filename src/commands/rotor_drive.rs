@@ -5,14 +5,13 @@
 //! error of the rotor model alone, before the body's dynamics amplify it
 //! (docs/ROTOR_MAP_LOG.md, "Session 14: driven").
 
-use crate::commands::linearize::level_trim;
-use crate::commands::response::{shape_for, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN};
-use crate::commands::rotor::{vehicle, RotorArgs, TrimPointArgs};
+use crate::commands::reference_flight;
+use crate::commands::response::{InputKind, STANDARD_AMPLITUDE_IN};
+use crate::commands::rotor::{vehicle, RotorArgs};
 use crate::plot::{panels, Panel, Series};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use sim_core::drive::{drive, FlapSource, Sample};
-use sim_core::trim::trimmed_model;
 use sim_core::Outputs;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -163,55 +162,30 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
         bail!("--seconds must be between 0 and 600 s, got {}", a.seconds);
     }
-    let be = vehicle(&a.config, &RotorArgs::default())?;
-    let dt = be.dt();
     let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
-    let response = ResponseArgs {
-        point: TrimPointArgs {
-            speed: a.speed,
-            ..TrimPointArgs::thesis(a.config.clone())
-        },
-        input: a.input,
-        amplitude: a.amplitude,
-        delay: None,
-        hold: None,
-        rise: None,
-        duration: Some(a.seconds),
-        dof: 6,
-        out: PathBuf::new(),
-    };
-    let (axis, shape, _) = shape_for(&response, dt);
-    shape
-        .validate()
-        .map_err(|e| anyhow::anyhow!("input shape: {e}"))?;
+    if !amplitude_in.is_finite() {
+        bail!("input shape: `amplitude` must be a finite number, got {amplitude_in}");
+    }
     let mut map = vehicle(
         &a.config,
         &RotorArgs {
             rotor: vec!["map".into(), a.map.display().to_string()],
         },
     )?;
-    eprintln!("trimming the blade-element model at {} kt", a.speed);
-    let t = level_trim(&be, a.speed, be.initial.altitude)
-        .with_context(|| format!("blade-element trim at {} kt", a.speed))?;
-    let mut m = trimmed_model(&be, &t);
-    map.trim = t.stick;
-    let n = (a.seconds / dt).round() as usize;
-    eprintln!("flying the blade-element {:?} ({n} steps)", a.input);
-    let (mut samples, mut reference) = (Vec::with_capacity(n + 1), Vec::with_capacity(n + 1));
-    for k in 0..=n {
-        let stick = axis.stick(shape.value(k as f64 * dt));
-        let o = m.outputs(&stick);
-        samples.push(Sample {
-            state: *m.state(),
-            stick,
-            tpp: o.tpp,
-        });
-        reference.push(values(&o));
-        if k < n {
-            m.step(&stick)
-                .with_context(|| format!("blade-element run stopped at {:.2} s", k as f64 * dt))?;
-        }
-    }
+    let flight = reference_flight::fly(&a.config, a.speed, a.input, a.amplitude, a.seconds)?;
+    let (be, dt) = (&flight.params, flight.dt);
+    map.trim = flight.trim.stick;
+    let samples: Vec<Sample> = flight
+        .steps
+        .iter()
+        .map(|s| Sample {
+            state: s.state,
+            stick: s.stick,
+            tpp: s.outputs.tpp,
+        })
+        .collect();
+    let reference: Vec<[f64; N_QUANTITIES]> =
+        flight.steps.iter().map(|s| values(&s.outputs)).collect();
     eprintln!("driving the map along it");
     let flap = if a.reference_flapping {
         FlapSource::Reference

@@ -30,6 +30,10 @@ pub enum RotorMapCommand {
     /// states held) against settled, the map beside the blade-element
     /// rotor.
     Instant(crate::commands::rotor_instant::InstantArgs),
+    /// At states of the blade-element vehicle's own flight, each departure
+    /// from trim alone and together, body held and rotor settled: the map
+    /// beside the blade-element rotor.
+    Settled(crate::commands::rotor_settled::SettledArgs),
 }
 
 #[derive(Debug, Clone, clap::Args)]

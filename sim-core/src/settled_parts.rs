@@ -1,0 +1,193 @@
+//! Which of a flown state's departures from trim a rotor's settled answer
+//! comes from.
+//!
+//! Why: a surrogate can agree with the blade-element rotor on the answer
+//! to each departure alone (a sideslip, a roll rate, air coming up through
+//! the disc) and still be wrong where they come together, because near
+//! the retreating blade's stall they do not add. Holding the body at a
+//! state taken from a flight, with one departure or a set of them put on
+//! the trim and the rest left at trim, and letting the rotor settle there,
+//! separates the two (docs/ROTOR_MAP_LOG.md, *Session 27*).
+
+use crate::controls::Stick;
+use crate::dynamics::BodyMode;
+use crate::instant::Accelerations;
+use crate::model::Model;
+use crate::state::{StateVector, QUAT, RATE, VEL};
+
+/// A set of state slots taken from the flown state, the rest at trim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Part {
+    pub name: &'static str,
+    slots: &'static [usize],
+}
+
+const U: usize = VEL;
+const V: usize = VEL + 1;
+const W: usize = VEL + 2;
+const P: usize = RATE;
+const Q: usize = RATE + 1;
+const R: usize = RATE + 2;
+const ATTITUDE: [usize; 4] = [QUAT, QUAT + 1, QUAT + 2, QUAT + 3];
+
+/// The stick alone (no departure: what every other part includes when
+/// the stick is off its trim), each departure alone, then the pairs with w
+/// (the loading the stall follows), then all of them.
+pub const PARTS: [Part; 13] = [
+    Part {
+        name: "stick",
+        slots: &[],
+    },
+    Part {
+        name: "u",
+        slots: &[U],
+    },
+    Part {
+        name: "v",
+        slots: &[V],
+    },
+    Part {
+        name: "w",
+        slots: &[W],
+    },
+    Part {
+        name: "p",
+        slots: &[P],
+    },
+    Part {
+        name: "q",
+        slots: &[Q],
+    },
+    Part {
+        name: "r",
+        slots: &[R],
+    },
+    Part {
+        name: "attitude",
+        slots: &ATTITUDE,
+    },
+    Part {
+        name: "v+w",
+        slots: &[V, W],
+    },
+    Part {
+        name: "p+w",
+        slots: &[P, W],
+    },
+    Part {
+        name: "q+w",
+        slots: &[Q, W],
+    },
+    Part {
+        name: "p+q",
+        slots: &[P, Q],
+    },
+    Part {
+        name: "all",
+        slots: &[U, V, W, P, Q, R, QUAT, QUAT + 1, QUAT + 2, QUAT + 3],
+    },
+];
+
+impl Part {
+    /// The trim's state with this part's slots taken from `flown`.
+    pub fn applied(&self, trim: &StateVector, flown: &StateVector) -> StateVector {
+        let mut s = *trim;
+        for &i in self.slots {
+            s.x[i] = flown.x[i];
+        }
+        s
+    }
+}
+
+/// Why a settled answer could not be measured.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SettleError {
+    #[error("the rotor diverged while it settled with the body held at `{0}`")]
+    Diverged(&'static str),
+}
+
+/// The body accelerations of `model` held at its present state, stick `u`
+/// (from trim) held: the rotor run `revs` revolutions, then the mean over
+/// the next.
+pub fn settled(
+    model: &Model,
+    u: &Stick,
+    revs: usize,
+    part: &'static str,
+) -> Result<Accelerations, SettleError> {
+    let mut m = model.clone();
+    m.set_body_mode(BodyMode::Held);
+    let spr = m.params().steps_per_rev;
+    let mut mean = [0.0; 6];
+    for n in 0..(revs + 1) * spr {
+        if n >= revs * spr {
+            let a = m.outputs(u).accelerations();
+            for k in 0..6 {
+                mean[k] += a[k] / spr as f64;
+            }
+        }
+        m.step(u).map_err(|_| SettleError::Diverged(part))?;
+    }
+    Ok(mean)
+}
+
+/// The settled answers at a flown state, part by part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Increments {
+    /// Settled at the trim itself, stick at trim.
+    pub at_trim: Accelerations,
+    /// Each of [`PARTS`], settled, less `at_trim`.
+    pub parts: Vec<(&'static str, Accelerations)>,
+}
+
+/// Each part's settled accelerations less the trim's, for `trimmed` (a
+/// model placed at a trim, which is not moved) held at `flown`'s
+/// departures with stick `u` (from trim). A surrogate's rotor states start
+/// at their quasi-static values there (so a surrogate may be placed at
+/// another rotor's trim state); a blade-element rotor starts from the
+/// trim's orbit.
+pub fn increments(
+    trimmed: &Model,
+    flown: &StateVector,
+    u: &Stick,
+    revs: usize,
+) -> Result<Increments, SettleError> {
+    let held = |s: StateVector, u: &Stick, name: &'static str| {
+        let mut m = trimmed.clone();
+        m.set_state(s);
+        m.settle_rotor();
+        settled(&m, u, revs, name)
+    };
+    let at_trim = held(*trimmed.state(), &Stick::default(), "trim")?;
+    let parts = PARTS
+        .iter()
+        .map(|part| {
+            let a = held(part.applied(trimmed.state(), flown), u, part.name)?;
+            Ok((part.name, std::array::from_fn(|k| a[k] - at_trim[k])))
+        })
+        .collect::<Result<_, SettleError>>()?;
+    Ok(Increments { at_trim, parts })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_part_takes_only_its_slots() {
+        let trim = StateVector::default();
+        let mut flown = trim;
+        for x in flown.x.iter_mut() {
+            *x = 2.0;
+        }
+        let q_w = PARTS
+            .iter()
+            .find(|p| p.name == "q+w")
+            .map(|p| p.applied(&trim, &flown));
+        let s = q_w.expect("the q+w part");
+        let set: Vec<usize> = (0..s.x.len()).filter(|&i| s.x[i] == 2.0).collect();
+        assert_eq!(set, vec![W, Q]);
+        let all = PARTS[PARTS.len() - 1].applied(&trim, &flown);
+        assert_eq!(all.x.iter().filter(|&&x| x == 2.0).count(), 10);
+    }
+}

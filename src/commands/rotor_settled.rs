@@ -1,0 +1,212 @@
+//! `rotorlab rotor-map settled`: at states of the blade-element vehicle's
+//! own flight, each departure from trim alone and together, the body held
+//! and the rotor settled: the map beside the blade-element rotor
+//! ([`sim_core::settled_parts`]). It tells an error in the answer to one
+//! departure from one in how the departures combine, which near the
+//! retreating blade's stall they do not do by adding (docs/ROTOR_MAP_LOG.md,
+//! *Session 27*).
+
+use crate::commands::reference_flight;
+use crate::commands::response::{InputKind, STANDARD_AMPLITUDE_IN};
+use crate::commands::rotor::{vehicle, RotorArgs};
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use sim_core::instant::Accelerations;
+use sim_core::settled_parts::increments;
+use sim_core::trim::trimmed_model;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct SettledArgs {
+    /// The map to judge.
+    pub map: PathBuf,
+    #[arg(long, default_value = "configs/psh.toml")]
+    pub config: PathBuf,
+    /// The blade-element response whose states are taken.
+    #[arg(long, value_enum, default_value = "lat-step")]
+    pub input: InputKind,
+    /// Input size (in); default the thesis's 1 in.
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: Option<f64>,
+    /// Level-flight airspeed of the trim the response starts from (kt).
+    #[arg(long, default_value_t = 115.0)]
+    pub speed: f64,
+    /// Times of the flight (s) whose states are taken, comma-separated.
+    /// The default is where the map's lateral step leaves its roll-rate
+    /// band.
+    #[arg(long, value_delimiter = ',', default_value = "2.9")]
+    pub at: Vec<f64>,
+    /// Revolutions the held rotor settles for at each state.
+    #[arg(long, default_value_t = 12)]
+    pub settle_revs: usize,
+    /// Also write the report here (JSON).
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+}
+
+/// One part of one state: both rotors' settled increments from trim.
+#[derive(Debug, Clone, Serialize)]
+pub struct PartRow {
+    pub part: &'static str,
+    /// u̇, v̇, ẇ (ft/s²), ṗ, q̇, ṙ (rad/s²), body axes.
+    pub blade_element: Accelerations,
+    pub map: Accelerations,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct StateBlock {
+    pub time_s: f64,
+    /// The flown state's departures from trim: u, v, w (ft/s), p, q, r
+    /// (rad/s), body axes.
+    pub departures: [f64; 6],
+    /// The stick (in, from trim) held while the rotor settles.
+    pub stick_in: [f64; 4],
+    /// The blade-element accelerations as flown (its rotor not settled),
+    /// less its settled trim.
+    pub blade_element_as_flown: Accelerations,
+    pub parts: Vec<PartRow>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct SettledReport {
+    pub input: String,
+    pub amplitude_in: f64,
+    pub airspeed_kt: f64,
+    pub states: Vec<StateBlock>,
+}
+
+impl SettledReport {
+    pub fn table(&self) -> String {
+        let d = f64::to_degrees;
+        let mut s = format!(
+            "settled increments from trim, body held at the blade-element {} ({} in) at {} kt; \
+             ṗ q̇ ṙ in deg/s², ẇ in ft/s², body axes (blade-element / map)\n",
+            self.input, self.amplitude_in, self.airspeed_kt
+        );
+        for b in &self.states {
+            let x = &b.departures;
+            let _ = writeln!(
+                s,
+                "t {:.3} s: Δu Δv Δw {:+.2} {:+.2} {:+.2} ft/s, Δp Δq Δr {:+.2} {:+.2} {:+.2} deg/s; \
+                 blade-element ṗ as flown {:+.2} deg/s²",
+                b.time_s,
+                x[0],
+                x[1],
+                x[2],
+                d(x[3]),
+                d(x[4]),
+                d(x[5]),
+                d(b.blade_element_as_flown[3])
+            );
+            s.push_str(
+                "  part              ṗ                 q̇                 ṙ                 ẇ\n",
+            );
+            for r in &b.parts {
+                let (be, m) = (&r.blade_element, &r.map);
+                let _ = writeln!(
+                    s,
+                    "  {:<9} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2}",
+                    r.part,
+                    d(be[3]),
+                    d(m[3]),
+                    d(be[4]),
+                    d(m[4]),
+                    d(be[5]),
+                    d(m[5]),
+                    be[2],
+                    m[2]
+                );
+            }
+        }
+        s
+    }
+}
+
+pub fn run(a: &SettledArgs) -> Result<SettledReport> {
+    if !(1..=200).contains(&a.settle_revs) {
+        bail!(
+            "--settle-revs must be between 1 and 200, got {}",
+            a.settle_revs
+        );
+    }
+    if let Some(t) =
+        a.at.iter()
+            .find(|t| !(t.is_finite() && (0.0..=60.0).contains(*t)))
+    {
+        bail!("--at times must be between 0 and 60 s, got {t}");
+    }
+    let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
+    if !amplitude_in.is_finite() {
+        bail!("input shape: `amplitude` must be a finite number, got {amplitude_in}");
+    }
+    let mut map = vehicle(
+        &a.config,
+        &RotorArgs {
+            rotor: vec!["map".into(), a.map.display().to_string()],
+        },
+    )?;
+    let last = a.at.iter().fold(0.0f64, |m, t| m.max(*t));
+    let flight = reference_flight::fly(&a.config, a.speed, a.input, a.amplitude, last)?;
+    // Both rotors are placed at the blade-element trim: the states taken
+    // are its own, and the map's increments are from the same point.
+    map.trim = flight.trim.stick;
+    let models = [
+        trimmed_model(&flight.params, &flight.trim),
+        trimmed_model(&map, &flight.trim),
+    ];
+    let trim_state = flight.trim.state;
+    let mut states = Vec::new();
+    for &t in &a.at {
+        let k = ((t / flight.dt).round() as usize).min(flight.steps.len() - 1);
+        let step = &flight.steps[k];
+        eprintln!("settling both rotors at t = {:.3} s", k as f64 * flight.dt);
+        let [be, mp] = [&models[0], &models[1]].map(|m| {
+            increments(m, &step.state, &step.stick, a.settle_revs)
+                .with_context(|| format!("at t = {t} s"))
+        });
+        let (be, mp) = (be?, mp?);
+        let as_flown = step.outputs.accelerations();
+        let x = |i: usize| step.state.x[i] - trim_state.x[i];
+        use sim_core::state::{RATE, VEL};
+        states.push(StateBlock {
+            time_s: k as f64 * flight.dt,
+            departures: [
+                x(VEL),
+                x(VEL + 1),
+                x(VEL + 2),
+                x(RATE),
+                x(RATE + 1),
+                x(RATE + 2),
+            ],
+            stick_in: [
+                step.stick.lat,
+                step.stick.lon,
+                step.stick.col,
+                step.stick.ped,
+            ],
+            blade_element_as_flown: std::array::from_fn(|i| as_flown[i] - be.at_trim[i]),
+            parts: be
+                .parts
+                .iter()
+                .zip(&mp.parts)
+                .map(|((part, b), (_, m))| PartRow {
+                    part,
+                    blade_element: *b,
+                    map: *m,
+                })
+                .collect(),
+        });
+    }
+    let report = SettledReport {
+        input: format!("{:?}", a.input),
+        amplitude_in,
+        airspeed_kt: a.speed,
+        states,
+    };
+    if let Some(path) = &a.json {
+        std::fs::write(path, serde_json::to_string_pretty(&report)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(report)
+}
