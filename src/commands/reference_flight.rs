@@ -3,9 +3,9 @@
 //! settled` set a map against, step by step.
 
 use crate::commands::linearize::level_trim;
-use crate::commands::response::{shape_for, InputKind, ResponseArgs};
+use crate::commands::response::{shape_for, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN};
 use crate::commands::rotor::{vehicle, RotorArgs, TrimPointArgs};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use sim_core::trim::{trimmed_model, TrimResult};
 use sim_core::{Outputs, Params, StateVector, Stick};
 use std::path::{Path, PathBuf};
@@ -27,6 +27,17 @@ pub struct ReferenceFlight {
     /// Step length (s) and every step from the trim, t = 0 first.
     pub dt: f64,
     pub steps: Vec<FlownStep>,
+}
+
+/// The input size (in) a command asked for, the thesis's by default; a
+/// size that is not a finite number is refused before any work (a map
+/// read, a trim flown).
+pub fn amplitude(asked: Option<f64>) -> Result<f64> {
+    let a = asked.unwrap_or(STANDARD_AMPLITUDE_IN);
+    if !a.is_finite() {
+        bail!("input shape: `amplitude` must be a finite number, got {a}");
+    }
+    Ok(a)
 }
 
 /// Fly the blade-element vehicle of `config` from its level trim at

@@ -6,7 +6,7 @@
 //! (docs/ROTOR_MAP_LOG.md, "Session 14: driven").
 
 use crate::commands::reference_flight;
-use crate::commands::response::{InputKind, STANDARD_AMPLITUDE_IN};
+use crate::commands::response::InputKind;
 use crate::commands::rotor::{vehicle, RotorArgs};
 use crate::plot::{panels, Panel, Series};
 use anyhow::{bail, Context, Result};
@@ -162,10 +162,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
     if !(a.seconds.is_finite() && a.seconds > 0.0 && a.seconds <= 600.0) {
         bail!("--seconds must be between 0 and 600 s, got {}", a.seconds);
     }
-    let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
-    if !amplitude_in.is_finite() {
-        bail!("input shape: `amplitude` must be a finite number, got {amplitude_in}");
-    }
+    let amplitude_in = reference_flight::amplitude(a.amplitude)?;
     let mut map = vehicle(
         &a.config,
         &RotorArgs {

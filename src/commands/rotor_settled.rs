@@ -7,12 +7,13 @@
 //! *Session 27*).
 
 use crate::commands::reference_flight;
-use crate::commands::response::{InputKind, STANDARD_AMPLITUDE_IN};
+use crate::commands::response::InputKind;
 use crate::commands::rotor::{vehicle, RotorArgs};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use sim_core::instant::Accelerations;
 use sim_core::settled_parts::increments;
+use sim_core::state::{RATE, VEL};
 use sim_core::trim::trimmed_model;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -136,10 +137,7 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
     {
         bail!("--at times must be between 0 and 60 s, got {t}");
     }
-    let amplitude_in = a.amplitude.unwrap_or(STANDARD_AMPLITUDE_IN);
-    if !amplitude_in.is_finite() {
-        bail!("input shape: `amplitude` must be a finite number, got {amplitude_in}");
-    }
+    let amplitude_in = reference_flight::amplitude(a.amplitude)?;
     let mut map = vehicle(
         &a.config,
         &RotorArgs {
@@ -168,7 +166,6 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
         let (be, mp) = (be?, mp?);
         let as_flown = step.outputs.accelerations();
         let x = |i: usize| step.state.x[i] - trim_state.x[i];
-        use sim_core::state::{RATE, VEL};
         states.push(StateBlock {
             time_s: k as f64 * flight.dt,
             departures: [
