@@ -63,6 +63,14 @@ pub enum RotorChoice {
 }
 
 impl RotorArgs {
+    /// `--rotor map FILE`, for a command that takes the map as its
+    /// argument.
+    pub fn map(file: &Path) -> RotorArgs {
+        RotorArgs {
+            rotor: vec!["map".into(), file.display().to_string()],
+        }
+    }
+
     pub fn choice(&self) -> Result<RotorChoice> {
         match self.rotor.iter().map(String::as_str).collect::<Vec<_>>()[..] {
             [] | ["blade-element"] => Ok(RotorChoice::BladeElement),

@@ -333,9 +333,7 @@ pub fn run(a: &CheckArgs, progress: &mut dyn FnMut(&str)) -> Result<CheckReport>
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     let be = RotorArgs::default();
-    let map = RotorArgs {
-        rotor: vec!["map".into(), a.map.display().to_string()],
-    };
+    let map = RotorArgs::map(&a.map);
     progress("trim sweep, blade-element rotor and map");
     let speeds = parse_speeds(&a.speeds)?;
     // The blade-element sweep stops at its first failure when the check

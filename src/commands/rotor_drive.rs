@@ -163,12 +163,7 @@ pub fn run(a: &DriveArgs) -> Result<DriveReport> {
         bail!("--seconds must be between 0 and 600 s, got {}", a.seconds);
     }
     let amplitude_in = reference_flight::amplitude(a.amplitude)?;
-    let mut map = vehicle(
-        &a.config,
-        &RotorArgs {
-            rotor: vec!["map".into(), a.map.display().to_string()],
-        },
-    )?;
+    let mut map = vehicle(&a.config, &RotorArgs::map(&a.map))?;
     let flight = reference_flight::fly(&a.config, a.speed, a.input, a.amplitude, a.seconds)?;
     let (be, dt) = (&flight.params, flight.dt);
     map.trim = flight.trim.stick;

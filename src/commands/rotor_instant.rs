@@ -90,12 +90,7 @@ pub fn run(a: &InstantArgs) -> Result<InstantReport> {
         );
     }
     let be = vehicle(&a.config, &RotorArgs::default())?;
-    let map = vehicle(
-        &a.config,
-        &RotorArgs {
-            rotor: vec!["map".into(), a.map.display().to_string()],
-        },
-    )?;
+    let map = vehicle(&a.config, &RotorArgs::map(&a.map))?;
     let mut models = Vec::new();
     for (name, p) in [("blade-element", &be), ("map", &map)] {
         eprintln!("trimming the {name} model at {} kt", a.speed);

@@ -138,12 +138,7 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
         bail!("--at times must be between 0 and 60 s, got {t}");
     }
     let amplitude_in = reference_flight::amplitude(a.amplitude)?;
-    let mut map = vehicle(
-        &a.config,
-        &RotorArgs {
-            rotor: vec!["map".into(), a.map.display().to_string()],
-        },
-    )?;
+    let mut map = vehicle(&a.config, &RotorArgs::map(&a.map))?;
     let last = a.at.iter().fold(0.0f64, |m, t| m.max(*t));
     let flight = reference_flight::fly(&a.config, a.speed, a.input, a.amplitude, last)?;
     // Both rotors are placed at the blade-element trim: the states taken
