@@ -29,64 +29,30 @@ const P: usize = RATE;
 const Q: usize = RATE + 1;
 const R: usize = RATE + 2;
 const ATTITUDE: [usize; 4] = [QUAT, QUAT + 1, QUAT + 2, QUAT + 3];
+const ALL: [usize; 10] = [U, V, W, P, Q, R, QUAT, QUAT + 1, QUAT + 2, QUAT + 3];
 
 /// The stick alone (no departure: what every other part includes when
 /// the stick is off its trim), each departure alone, then the pairs with w
 /// (the loading the stall follows), then all of them.
 pub const PARTS: [Part; 13] = [
-    Part {
-        name: "stick",
-        slots: &[],
-    },
-    Part {
-        name: "u",
-        slots: &[U],
-    },
-    Part {
-        name: "v",
-        slots: &[V],
-    },
-    Part {
-        name: "w",
-        slots: &[W],
-    },
-    Part {
-        name: "p",
-        slots: &[P],
-    },
-    Part {
-        name: "q",
-        slots: &[Q],
-    },
-    Part {
-        name: "r",
-        slots: &[R],
-    },
-    Part {
-        name: "attitude",
-        slots: &ATTITUDE,
-    },
-    Part {
-        name: "v+w",
-        slots: &[V, W],
-    },
-    Part {
-        name: "p+w",
-        slots: &[P, W],
-    },
-    Part {
-        name: "q+w",
-        slots: &[Q, W],
-    },
-    Part {
-        name: "p+q",
-        slots: &[P, Q],
-    },
-    Part {
-        name: "all",
-        slots: &[U, V, W, P, Q, R, QUAT, QUAT + 1, QUAT + 2, QUAT + 3],
-    },
+    part("stick", &[]),
+    part("u", &[U]),
+    part("v", &[V]),
+    part("w", &[W]),
+    part("p", &[P]),
+    part("q", &[Q]),
+    part("r", &[R]),
+    part("attitude", &ATTITUDE),
+    part("v+w", &[V, W]),
+    part("p+w", &[P, W]),
+    part("q+w", &[Q, W]),
+    part("p+q", &[P, Q]),
+    part("all", &ALL),
 ];
+
+const fn part(name: &'static str, slots: &'static [usize]) -> Part {
+    Part { name, slots }
+}
 
 impl Part {
     /// The trim's state with this part's slots taken from `flown`.
