@@ -728,8 +728,13 @@ fn issue6_a_flight_beyond_the_table_is_named() {
     };
     let (frames, e) = fly("0,0,-4,0", "dive");
     assert!(frames.is_some_and(|n| n > 0), "{frames:?} {e}");
+    // The flags the recorder counted are the model's own tally: one
+    // location of the state per frame serves both.
+    let n = frames.unwrap_or(0);
     assert!(
-        e.contains("serve: warning: the rotor surrogate was read beyond its table"),
+        e.contains(&format!(
+            "serve: warning: the rotor surrogate was read beyond its table in {n} of"
+        )),
         "{e}"
     );
     let (frames, e) = fly("0,0,0,0", "level");

@@ -124,6 +124,10 @@ struct Runtime {
     overruns: u64,
     /// Frames stepped beyond a rotor map's table.
     off_table: sim_core::OffTableTally,
+    /// Where the state now lies on the rotor map's table: found once
+    /// each time the state changes ([`Runtime::locate`]), read by every
+    /// publish.
+    off_table_now: sim_core::OffTable,
 }
 
 impl Runtime {
@@ -146,7 +150,7 @@ impl Runtime {
         if self.lockstep {
             f |= flags::LOCKSTEP;
         }
-        if m.off_table(&m.last_input()).any() {
+        if self.off_table_now.any() {
             f |= flags::ROTOR_OFF_TABLE;
         }
         s.flags = f;
@@ -193,7 +197,16 @@ impl Runtime {
         }
     }
 
+    /// Where the state now lies on a rotor map's table (inside for the
+    /// blade-element rotor), after a step, a restore or a reset.
+    fn locate(&mut self) -> sim_core::OffTable {
+        let m = &self.model;
+        self.off_table_now = m.off_table(&m.last_input());
+        self.off_table_now
+    }
+
     fn new_epoch(&mut self, now: u64) {
+        self.locate();
         self.epoch += 1;
         self.epoch_time = self.model.time();
         self.diverged = false;
@@ -398,6 +411,7 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
         unknown_commands: 0,
         overruns: 0,
         off_table: sim_core::OffTableTally::default(),
+        off_table_now: sim_core::OffTable::INSIDE,
     };
     let steps_limit = a.duration.map(|d| (d / dt).round() as u64);
     let spin = rotorlab_wire::clock::spin_window(dt, a.spin_us);
@@ -408,8 +422,8 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
     let mut last_health = t_start;
     let mut was_lost = false;
     let mut diverged = None;
-    rt.off_table
-        .record(rt.model.time(), rt.model.off_table(&rt.model.last_input()));
+    let here = rt.locate();
+    rt.off_table.record(rt.model.time(), here);
     rt.publish(&states, 0)?;
     'run: loop {
         if steps_limit.is_some_and(|n| steps >= n) || bus.termination_requested() {
@@ -475,8 +489,8 @@ pub fn run(a: &ServeArgs) -> Result<ServeSummary> {
                     rt.frame += 1;
                     steps += 1;
                     sim_s += dt;
-                    let m = &rt.model;
-                    rt.off_table.record(m.time(), m.off_table(&u));
+                    let here = rt.locate();
+                    rt.off_table.record(rt.model.time(), here);
                 }
                 Err(e) => {
                     rt.diverged = true;
