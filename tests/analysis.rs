@@ -144,3 +144,28 @@ fn sweep_identification_matches_the_linear_model_in_the_handling_band() {
     assert!(n > 20);
     assert!(worst_db < 2.0 && worst_deg < 15.0);
 }
+
+/// An input past a stop is refused, naming the stick, where it would go
+/// and the travel left: the rigging would clamp the nonlinear run there
+/// while the linear model flew it whole. PSH trims at 115 kt with its
+/// pedals at 2.60 in of a travel from −0.59 to 5.50 in, so a 3 in doublet
+/// (to 5.60 in) is refused and one of the size the message names flies.
+#[test]
+fn an_input_past_a_stop_is_refused_with_the_travel_left() {
+    let mut a = args(InputKind::PedalDoublet);
+    a.amplitude = Some(3.0);
+    let e = format!("{:#}", simulate(&a).unwrap_err());
+    assert!(
+        e.contains("pedal stick to 5.60 in, past its stop at 5.50 in")
+            && e.contains("within 2.89 in of the trim"),
+        "{e}"
+    );
+    a.amplitude = Some(2.89);
+    a.duration = Some(0.5);
+    simulate(&a).unwrap();
+    // The mirror input leaves the same way on the other side.
+    let mut a = args(InputKind::LatStep);
+    a.amplitude = Some(-1e6);
+    let e = format!("{:#}", simulate(&a).unwrap_err());
+    assert!(e.contains("past its stop at -0.19 in"), "{e}");
+}

@@ -3,7 +3,9 @@
 //! settled` set a map against, step by step.
 
 use crate::commands::linearize::level_trim;
-use crate::commands::response::{shape_for, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN};
+use crate::commands::response::{
+    shape_for, within_travel, InputKind, ResponseArgs, STANDARD_AMPLITUDE_IN,
+};
 use crate::commands::rotor::{vehicle, RotorArgs, TrimPointArgs};
 use anyhow::{bail, Context, Result};
 use sim_core::trim::{trimmed_model, TrimResult};
@@ -75,6 +77,12 @@ pub fn fly(
         .with_context(|| format!("blade-element trim at {speed} kt"))?;
     let mut m = trimmed_model(&params, &trim);
     let n = (seconds / dt).round() as usize;
+    within_travel(
+        &params,
+        &trim.stick,
+        axis,
+        (0..=n).map(|k| shape.value(k as f64 * dt)),
+    )?;
     eprintln!("flying the blade-element {input:?} ({n} steps)");
     let mut steps = Vec::with_capacity(n + 1);
     for k in 0..=n {

@@ -225,6 +225,44 @@ pub fn response_note(p: &Params, a: &ResponseArgs) -> Option<String> {
     surrogate.response_note(input.get_name(), a.point.speed, amplitude)
 }
 
+/// Refuse an input that would take its stick past a stop from the trim:
+/// the rigging would clamp the nonlinear run there while the linear
+/// model flew the whole input, and the comparison would mean nothing.
+pub fn within_travel(
+    p: &Params,
+    trim: &Stick,
+    axis: Axis,
+    input: impl Iterator<Item = f64>,
+) -> Result<()> {
+    let rig = match axis {
+        Axis::Lon => &p.rigging.lon,
+        Axis::Lat => &p.rigging.lat,
+        Axis::Ped => &p.rigging.ped,
+        Axis::Col => &p.rigging.col,
+    };
+    let (stop_lo, stop_hi) = rig.stops();
+    let at_trim = axis.add_to(&mut { *trim }, 0.0);
+    let (lo, hi) = input.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    // A stick exactly at its stop is allowed; the rounding of the stops
+    // (degrees of rigging over degrees per inch) is not a reason to refuse.
+    let slack = 1e-9 * (stop_hi - stop_lo).abs().max(1.0);
+    let (reach, stop) = if at_trim + hi > stop_hi + slack {
+        (at_trim + hi, stop_hi)
+    } else if at_trim + lo < stop_lo - slack {
+        (at_trim + lo, stop_lo)
+    } else {
+        return Ok(());
+    };
+    bail!(
+        "the input would take the {} stick to {reach:.2} in, past its stop at {stop:.2} in \
+         (trim at {at_trim:.2} in, travel {stop_lo:.2} to {stop_hi:.2} in): \
+         choose an --amplitude within {:.2} in of the trim on that side",
+        axis.name(),
+        // Rounded down, so that the size named is one that flies.
+        ((stop - at_trim).abs() * 100.0).floor() / 100.0
+    )
+}
+
 /// [`simulate`] on a vehicle already read.
 pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
     let altitude = a.point.altitude(p);
@@ -241,6 +279,12 @@ pub fn simulate_vehicle(p: &Params, a: &ResponseArgs) -> Result<Response> {
         bail!("--duration must be between 0 and 3600 s, got {duration}");
     }
     let n = (duration / dt).round() as usize;
+    within_travel(
+        p,
+        &t.stick,
+        axis,
+        (0..=n).map(|k| shape.value(k as f64 * dt)),
+    )?;
     let g = p.gravity;
     let d = f64::to_degrees;
     let row = |m: &sim_core::Model, u: &Stick| {
