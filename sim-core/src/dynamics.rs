@@ -328,6 +328,24 @@ pub(crate) struct FlightFrame {
     pub r_hub: Vec3,
 }
 
+/// What the main rotor reports to [`Outputs`], whichever rotor flies:
+/// its hub loads (shaft axes), thrust, torques, inflow and blade tips.
+pub(crate) struct RotorReport {
+    pub hub_force_s: Vec3,
+    pub hub_moment_s: Vec3,
+    pub thrust: f64,
+    pub aero_torque: f64,
+    pub shaft_torque: f64,
+    pub ct: f64,
+    pub mu: f64,
+    pub mu_z: f64,
+    pub lambda_induced: f64,
+    pub wake_skew: f64,
+    pub tpp: [f64; 3],
+    pub tips: [Vec3; MAX_BLADES],
+    pub blade_azimuth: [f64; MAX_BLADES],
+}
+
 impl FlightFrame {
     pub(crate) fn of(p: &Params, st: &StateVector, pilot: &Stick) -> FlightFrame {
         let x = &st.x;
@@ -365,6 +383,46 @@ impl FlightFrame {
 
     /// The airframe's loads in this frame (body axes, about the cg) with the
     /// main rotor's `wake`; none with the airframe's aerodynamics off.
+    /// The outputs of an evaluation in this frame: its controls and air,
+    /// the airframe's loads, the body accelerations (body axes) and the
+    /// rotor's report. One builder for both rotors.
+    pub(crate) fn outputs(
+        &self,
+        p: &Params,
+        af: &AirframeLoads,
+        (body_accel, body_ang_accel): (Vec3, Vec3),
+        r: RotorReport,
+    ) -> Outputs {
+        let c_sb = &p.rotor.shaft_from_body;
+        Outputs {
+            stick: self.stick,
+            swashplate: self.swash,
+            rho: self.air.rho,
+            sound_speed: self.air.sound_speed,
+            body_accel,
+            body_ang_accel,
+            fuselage: af.fuselage,
+            htail: af.htail,
+            vtail: af.vtail,
+            tail_rotor: af.tail_rotor,
+            hub_force: c_sb.tmul_vec(r.hub_force_s),
+            hub_moment: c_sb.tmul_vec(r.hub_moment_s),
+            rotor_thrust: r.thrust,
+            rotor_aero_torque: r.aero_torque,
+            shaft_torque: r.shaft_torque,
+            shaft_power: r.shaft_torque * self.omega,
+            ct: r.ct,
+            mu: r.mu,
+            mu_z: r.mu_z,
+            lambda_induced: r.lambda_induced,
+            lambda_total: r.lambda_induced + r.mu_z,
+            wake_skew: r.wake_skew,
+            tpp: r.tpp,
+            tips: r.tips,
+            blade_azimuth: r.blade_azimuth,
+        }
+    }
+
     pub(crate) fn airframe(&self, p: &Params, wake: RotorWake) -> AirframeLoads {
         if !p.physics.airframe_aero {
             return AirframeLoads::default();
@@ -442,7 +500,6 @@ pub fn evaluate(
         c_eb,
         altitude,
         air,
-        stick,
         swash,
         omega,
         v_s,
@@ -790,33 +847,26 @@ pub fn evaluate(
             hub_f += f0;
             hub_m += bl.rho_h.cross(f0) + bl.e_hat.cross(f1) + bl.e_hat * bl.torque_e;
         }
-        *o = Outputs {
-            stick,
-            swashplate: swash,
-            rho: air.rho,
-            sound_speed: air.sound_speed,
-            body_accel: vdot_b,
-            body_ang_accel: wdot_b,
-            fuselage: af.fuselage,
-            htail: af.htail,
-            vtail: af.vtail,
-            tail_rotor: af.tail_rotor,
-            hub_force: c_sb.tmul_vec(hub_f),
-            hub_moment: c_sb.tmul_vec(hub_m),
-            rotor_thrust: thrust,
-            rotor_aero_torque: aero_torque,
-            shaft_torque,
-            shaft_power: shaft_torque * omega,
-            ct: inflow_in.ct,
-            mu: inflow_in.mu,
-            mu_z: inflow_in.mu_z,
-            lambda_induced: lam[0],
-            lambda_total: lam[0] + inflow_in.mu_z,
-            wake_skew,
-            tpp,
-            tips,
-            blade_azimuth: azimuths,
-        };
+        *o = frame.outputs(
+            p,
+            &af,
+            (vdot_b, wdot_b),
+            RotorReport {
+                hub_force_s: hub_f,
+                hub_moment_s: hub_m,
+                thrust,
+                aero_torque,
+                shaft_torque,
+                ct: inflow_in.ct,
+                mu: inflow_in.mu,
+                mu_z: inflow_in.mu_z,
+                lambda_induced: lam[0],
+                wake_skew,
+                tpp,
+                tips,
+                blade_azimuth: azimuths,
+            },
+        );
     }
     dx
 }

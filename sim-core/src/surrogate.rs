@@ -17,7 +17,7 @@
 use crate::airframe::RotorWake;
 use crate::controls::Stick;
 use crate::dynamics::{
-    cholesky, put3, solve6, solve6_near_spd, BodyMode, FlightFrame, Outputs, NC,
+    cholesky, put3, solve6, solve6_near_spd, BodyMode, FlightFrame, Outputs, RotorReport, NC,
 };
 use crate::flap_dynamics::{self, N_FLAP};
 use crate::load_modes::{CollectiveMode, CyclicMode, LagHinge};
@@ -328,8 +328,6 @@ pub fn evaluate(
     let frame = FlightFrame::of(p, st, pilot);
     let FlightFrame {
         air,
-        stick,
-        swash,
         omega,
         v_s,
         w_s,
@@ -501,33 +499,26 @@ pub fn evaluate(
         let tpp = flap_tpp.unwrap_or([qs.tpp[0], felt[TILT], felt[TILT + 1]]);
         let norm = air.rho * rot.disc_area() * tip_speed * tip_speed;
         let (tips, azimuths) = tips_from_tpp(p, x[AZIMUTH], &tpp);
-        *o = Outputs {
-            stick,
-            swashplate: swash,
-            rho: air.rho,
-            sound_speed: air.sound_speed,
-            body_accel: vdot_b,
-            body_ang_accel: wdot_b,
-            fuselage: af.fuselage,
-            htail: af.htail,
-            vtail: af.vtail,
-            tail_rotor: af.tail_rotor,
-            hub_force: c_sb.tmul_vec(hub_f),
-            hub_moment: c_sb.tmul_vec(hub_m),
-            rotor_thrust: qs.thrust,
-            rotor_aero_torque: qs.aero_torque,
-            shaft_torque,
-            shaft_power: shaft_torque * omega,
-            ct: qs.thrust / norm,
-            mu,
-            mu_z,
-            lambda_induced: lam_i,
-            lambda_total: lam_i + mu_z,
-            wake_skew,
-            tpp,
-            tips,
-            blade_azimuth: azimuths,
-        };
+        *o = frame.outputs(
+            p,
+            &af,
+            (vdot_b, wdot_b),
+            RotorReport {
+                hub_force_s: hub_f,
+                hub_moment_s: hub_m,
+                thrust: qs.thrust,
+                aero_torque: qs.aero_torque,
+                shaft_torque,
+                ct: qs.thrust / norm,
+                mu,
+                mu_z,
+                lambda_induced: lam_i,
+                wake_skew,
+                tpp,
+                tips,
+                blade_azimuth: azimuths,
+            },
+        );
     }
     dx
 }
