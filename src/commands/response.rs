@@ -4,6 +4,7 @@
 use crate::commands::linearize::trim_and_linearize;
 use anyhow::{bail, Context, Result};
 use nalgebra::DVector;
+use sim_core::controls::{AxisRig, Rigging};
 use sim_core::inputs::Shape;
 use sim_core::{Params, Stick};
 use std::path::PathBuf;
@@ -42,6 +43,24 @@ impl Axis {
         };
         *axis += v;
         *axis
+    }
+    /// This axis of `s`.
+    pub fn of(self, s: &Stick) -> f64 {
+        match self {
+            Axis::Lon => s.lon,
+            Axis::Lat => s.lat,
+            Axis::Ped => s.ped,
+            Axis::Col => s.col,
+        }
+    }
+    /// This axis's rigging.
+    pub fn rig(self, r: &Rigging) -> &AxisRig {
+        match self {
+            Axis::Lon => &r.lon,
+            Axis::Lat => &r.lat,
+            Axis::Ped => &r.ped,
+            Axis::Col => &r.col,
+        }
     }
     pub fn name(self) -> &'static str {
         match self {
@@ -234,14 +253,8 @@ pub fn within_travel(
     axis: Axis,
     input: impl Iterator<Item = f64>,
 ) -> Result<()> {
-    let rig = match axis {
-        Axis::Lon => &p.rigging.lon,
-        Axis::Lat => &p.rigging.lat,
-        Axis::Ped => &p.rigging.ped,
-        Axis::Col => &p.rigging.col,
-    };
-    let (stop_lo, stop_hi) = rig.stops();
-    let at_trim = axis.add_to(&mut { *trim }, 0.0);
+    let (stop_lo, stop_hi) = axis.rig(&p.rigging).stops();
+    let at_trim = axis.of(trim);
     let (lo, hi) = input.fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
     // A stick exactly at its stop is allowed; the rounding of the stops
     // (degrees of rigging over degrees per inch) is not a reason to refuse.
