@@ -51,8 +51,10 @@ pub struct DriveArgs {
 
 /// The quantities compared: name, unit, and how to read them from the
 /// outputs (angles and angular accelerations in degrees).
-/// Then some of the loads behind them: the hub's yaw moment (body axes,
-/// about the hub, as each model reports it; `Outputs::hub_moment`), the
+/// Then some of the loads behind them: the hub's moments and forces (body
+/// axes, about the hub, as each model reports them; `Outputs::hub_moment`
+/// and `hub_force`: a roll acceleration error splits into the hub's own
+/// moment and its side force on the hub's height), the
 /// fuselage's yaw moment and the tail rotor's thrust, and the induced
 /// inflow (the airframe sees the main rotor's wake, so a difference there
 /// is the rotor's too).
@@ -65,12 +67,16 @@ const QUANTITIES: [(&str, &str); N_QUANTITIES] = [
     ("w acceleration", "ft/s²"),
     ("tip-path plane a1s", "deg"),
     ("tip-path plane b1s", "deg"),
+    ("hub roll moment", "ft·lb"),
+    ("hub pitch moment", "ft·lb"),
     ("hub yaw moment", "ft·lb"),
+    ("hub side force", "lb"),
+    ("hub vertical force", "lb"),
     ("fuselage yaw moment", "ft·lb"),
     ("tail rotor thrust", "lb"),
     ("induced inflow", "ratio"),
 ];
-const N_QUANTITIES: usize = 12;
+const N_QUANTITIES: usize = 16;
 
 fn values(o: &Outputs) -> [f64; N_QUANTITIES] {
     let d = f64::to_degrees;
@@ -84,7 +90,11 @@ fn values(o: &Outputs) -> [f64; N_QUANTITIES] {
         v.z,
         d(o.tpp[1]),
         d(o.tpp[2]),
+        o.hub_moment.x,
+        o.hub_moment.y,
         o.hub_moment.z,
+        o.hub_force.y,
+        o.hub_force.z,
         o.fuselage.moment.z,
         o.tail_rotor.thrust,
         o.lambda_induced,
