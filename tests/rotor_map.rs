@@ -150,18 +150,36 @@ fn issue6_every_command_flies_the_map() {
         let o = rotorlab(&a);
         assert!(o.status.success(), "{}", stderr(&o));
         // This map's qualification found its level trims inside the bands
-        // from hover to 97.5 kt (measured; it does not trim at 100 kt in
-        // the check's sweep): a run trimmed at the default 115 kt is told
-        // so, a blade-element run is not.
-        assert_eq!(
-            stderr(&o).contains(
-                "note: the map's qualification found its level trims inside the FAA bands from hover to"
-            ),
-            rotor.is_some(),
+        // from hover to 127.5 kt (measured in session 29; to 97.5 kt
+        // before the blades' weight reached the map's flapping): a run
+        // trimmed at the default 115 kt is told nothing, with either rotor.
+        assert!(
+            !stderr(&o).contains("note: the map's qualification found its level trims"),
             "{}",
             stderr(&o)
         );
     }
+    // A trim past the qualified speeds is told so (the map does not trim
+    // at 130 kt; the sweep still runs and writes what trimmed).
+    let sweep = tmp("every", "sweep130.json");
+    let o = rotorlab(&[
+        "trim",
+        "--speeds",
+        "0,130",
+        "--out",
+        sweep.to_str().unwrap(),
+        "--rotor",
+        "map",
+        m,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(
+            "note: the map's qualification found its level trims inside the FAA bands from hover to 127.5 kt"
+        ) && stderr(&o).contains("130 kt is outside that"),
+        "{}",
+        stderr(&o)
+    );
     // Same rows and columns, different rotor.
     let (a, b) = (
         std::fs::read_to_string(&csv_be).unwrap(),

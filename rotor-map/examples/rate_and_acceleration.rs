@@ -78,6 +78,30 @@ fn main() -> Result<(), Box<dyn Error>> {
         BodyMode::Accelerating([v.x, v.y, v.z, w.x, w.y, w.z])
     };
 
+    // The blades' weight: the map's build leaves it out (a clamped hub, no
+    // gravity). Held, blades and body fall together, so the held vehicle
+    // does not feel it; on a clamped hub it flaps the blades.
+    let clamped_without_weight = {
+        let mut q = base.params().clone();
+        q.physics.gravity = false;
+        let mut m = Model::new(q);
+        m.set_state(*base.state());
+        m.set_body_mode(BodyMode::Clamped);
+        settled(&mut m)?
+    };
+    let (held, clamped) = (at(0.0, BodyMode::Held)?, at(0.0, BodyMode::Clamped)?);
+    println!(
+        "{speed} kt trim, hub moment Mx (ft·lb): held {:+.1}, clamped {:+.1}, clamped without the blades' weight {:+.1}",
+        held.moment.x, clamped.moment.x, clamped_without_weight.moment.x
+    );
+    let up = 1.0;
+    let lifted = at(0.0, accelerating(&[0.0, 0.0, -up, 0.0, 0.0, 0.0]))?;
+    println!(
+        "  the clamped hub's ΔMx per ft/s² of upward acceleration: {:+.2} (times g: {:+.1})",
+        (lifted.moment.x - clamped.moment.x) / up,
+        (lifted.moment.x - clamped.moment.x) / up * p.gravity
+    );
+
     let dp = 0.471;
     println!(
         "{speed} kt trim, roll rate {dp:+.3} rad/s added; ΔMx in ft·lb, ΔFz in lb (body axes)"

@@ -45,7 +45,9 @@ pub struct HubLoads {
     /// Force of all blades on the hub (lb) and moment about the hub centre
     /// (ft·lb): aerodynamic plus the blades' inertia in their periodic
     /// response, excluding their weight and their rigid-body acceleration
-    /// with the hub (the body carries those, see `docs/ROTOR_MAP.md`).
+    /// with the hub (the body carries those, see `docs/ROTOR_MAP.md`). A
+    /// surrogate is weightless: its answer to the hub's acceleration is
+    /// read at a − g, which is how weighted blades answer (*Apparent mass*).
     /// Azimuth-averaged.
     pub force: Vec3,
     pub moment: Vec3,

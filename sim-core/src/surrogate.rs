@@ -2,8 +2,10 @@
 //! ([`crate::rotor_model::RotorSurrogate`]; derivation in docs/ROTOR_MAP.md).
 //!
 //! The blades join the fuselage's 6×6 mass matrix with their apparent mass
-//! ([`BladeInertia`]: rigid, less what the flap and lag hinges free), and
-//! their weight acts at the hub. The surrogate supplies everything else the blades do to the
+//! ([`BladeInertia`]: rigid, less what the flap and lag hinges free). The
+//! surrogate is weightless: its answers to the hub's acceleration are read
+//! at a − g, which is how weightless blades move like weighted ones. It
+//! supplies everything else the blades do to the
 //! hub (aerodynamics, flapping, the velocity-product and gyroscopic terms of
 //! their periodic motion) as quasi-static loads. A hinged blade passes them
 //! to the hub only as it moves on its hinges: the loads its flapping
@@ -97,6 +99,18 @@ pub struct SurrogateBody {
 }
 
 impl SurrogateBody {
+    /// The part of the blades' weight in gravity `g_s` (shaft axes) that
+    /// their apparent mass carries at once: M_app·(g, 0), a force and a
+    /// moment about the cg (shaft axes).
+    pub fn apparent_weight(&self, g_s: Vec3) -> (Vec3, Vec3) {
+        let m = &self.blades.mass_matrix;
+        let row = |r: usize| m[r][0] * g_s.x + m[r][1] * g_s.y + m[r][2] * g_s.z;
+        (
+            Vec3::new(row(0), row(1), row(2)),
+            Vec3::new(row(3), row(4), row(5)),
+        )
+    }
+
     /// The body of vehicle `p` on a surrogate whose loads lag by `tau` (s).
     pub fn of(p: &Params, tau: f64) -> SurrogateBody {
         let blades = BladeInertia::of(p);
@@ -397,10 +411,16 @@ pub fn evaluate(
     let i_f = &body.fuselage_inertia;
     let f_af = c_sb.mul_vec(af.force);
     let m_af = c_sb.mul_vec(af.moment);
-    let (f0, m0) = direct(&answer, Vec3::ZERO, Vec3::ZERO, turn);
-    let fv = g_s * body.mass + f_af + f0 + lag_f - w_s.cross(v_s) * p.fuselage_mass;
-    let fw = m_af + m0 + lag_m + r_hub.cross(f0 + lag_f) + body.blades.first_moment.cross(g_s)
-        - w_s.cross(i_f.mul_vec(w_s));
+    // The map is built weightless. By the equivalence principle, blades in
+    // gravity g on a hub accelerating at a move as weightless blades on a
+    // hub accelerating at a − g: every answer of the map to the hub's
+    // acceleration reads a − g, and of the blades' weight the body carries
+    // at once what their apparent mass does, M_app·(g, 0); the rest reaches
+    // it through the map's answer to −g (docs/ROTOR_MAP.md, *Apparent mass*).
+    let (f0, m0) = direct(&answer, -g_s, Vec3::ZERO, turn);
+    let (w_f, w_m) = body.apparent_weight(g_s);
+    let fv = g_s * p.fuselage_mass + w_f + f_af + f0 + lag_f - w_s.cross(v_s) * p.fuselage_mass;
+    let fw = m_af + m0 + lag_m + r_hub.cross(f0 + lag_f) + w_m - w_s.cross(i_f.mul_vec(w_s));
     let mut rc = [0.0; 6];
     rc[..3].copy_from_slice(&fv.to_array());
     rc[3..6].copy_from_slice(&fw.to_array());
@@ -429,7 +449,7 @@ pub fn evaluate(
     // wind's direction away from the trims' (sideslip).
     let (wc, ws) = from_identified_wind(v_air);
     let flapping = s.flap().map(|f| {
-        let tpp = answer.tpp_at(hub_qs, wdot_qs);
+        let tpp = answer.tpp_at(hub_qs - g_s, wdot_qs);
         let settled = turn_flap(&flap_dynamics::settled(tpp), wc, -ws);
         let x_w = turn_flap(&x[FLAP..FLAP + N_FLAP], wc, -ws);
         let mut a = f.answer((mu, mu_z), &settled, &x_w);
@@ -450,8 +470,8 @@ pub fn evaluate(
     let hub_acc = Vec3::new(core[0], core[1], core[2]) + wdot_s.cross(r_hub);
     // The quasi-static loads the lagged ones follow, for this motion and
     // this acceleration (solved above; the lagged ones only follow).
-    let qs = answer.accelerated(hub_acc, wdot_s);
-    let target = targets(&qs, inplane_answer(&answer, hub_acc + turn));
+    let qs = answer.accelerated(hub_acc - g_s, wdot_s);
+    let target = targets(&qs, inplane_answer(&answer, hub_acc - g_s + turn));
     let vdot_b = c_sb.tmul_vec(Vec3::new(core[0], core[1], core[2]));
     let wdot_b = c_sb.tmul_vec(wdot_s);
 
@@ -486,7 +506,7 @@ pub fn evaluate(
         // What the hub feels: the direct loads at the quasi-static
         // accelerations, the lag-carried ones, and the flapping's
         // transient, M (a − a_qs) (force, and moment about the hub).
-        let (fd, md) = direct(&answer, hub_qs, wdot_qs, turn);
+        let (fd, md) = direct(&answer, hub_qs - g_s, wdot_qs, turn);
         let da: [f64; 6] = std::array::from_fn(|i| core[i] - quasi_static[i]);
         let mf = |r: usize| -> f64 { (0..6).map(|c| body.mass_matrix[r][c] * da[c]).sum() };
         let df = Vec3::new(mf(0), mf(1), mf(2));
@@ -558,6 +578,69 @@ mod tests {
         assert!((y[1] - (0.6 * 0.02 + 0.8 * 0.01)).abs() < 1e-15);
         let back = turn_flap(&y, c, -s);
         assert!(back.iter().zip(&x).all(|(a, b)| (a - b).abs() < 1e-15));
+    }
+
+    /// A surrogate that answers the same loads whatever it is asked.
+    #[derive(Debug)]
+    struct Fixed(HubAnswer);
+
+    impl RotorSurrogate for Fixed {
+        fn describe(&self) -> String {
+            "fixed answer (test)".into()
+        }
+        fn answer(&self, _q: &HubQuery) -> HubAnswer {
+            self.0
+        }
+        fn load_lag(&self) -> f64 {
+            0.1
+        }
+    }
+
+    /// The equivalence principle (session 29): a weightless surrogate whose
+    /// answers to the hub's acceleration are read at a − g, on a vehicle
+    /// with no airframe loads, falls with it at g, and gravity turns
+    /// nothing, whatever the blades' answer to an acceleration. Before, the
+    /// blades' weight was carried rigidly at the hub while the body moved
+    /// their apparent mass, and the held vehicle rolled (`ROTOR_MAP.md`).
+    #[test]
+    fn issue6_a_weightless_surrogate_falls_with_its_vehicle() {
+        let mut p = crate::config::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/psh.toml"),
+        )
+        .unwrap();
+        p.physics.airframe_aero = false;
+        let mut a = HubAnswer::default();
+        // The clamped blade-element hub's roll moment per ft/s² of upward
+        // acceleration at 115 kt is about −9.65 ft·lb (example
+        // rate_and_acceleration); the other numbers are made up.
+        a.per_acceleration[2].moment = Vec3::new(9.65, -4.0, 1.5);
+        a.per_acceleration[2].force = Vec3::new(3.0, -2.0, 25.0);
+        a.per_acceleration[2].tpp = [0.001, -0.0005, 0.0002];
+        a.per_acceleration[0].moment = Vec3::new(0.5, 7.0, -0.3);
+        a.per_acceleration[0].force = Vec3::new(-12.0, 0.4, 1.0);
+        a.unaccelerated.force = Vec3::new(150.0, -40.0, -19000.0);
+        p.rotor_model = crate::Rotor::surrogate(&p, std::sync::Arc::new(Fixed(a)));
+        let m = crate::Model::new(p.clone());
+        let held = |gravity: bool| {
+            let mut q = p.clone();
+            q.physics.gravity = gravity;
+            let mut o = Outputs::default();
+            crate::dynamics::evaluate(
+                &q,
+                m.state(),
+                &Stick::default(),
+                BodyMode::Held,
+                Some(&mut o),
+            );
+            o.accelerations()
+        };
+        let (on, off) = (held(true), held(false));
+        let fall = Vec3::new(on[0] - off[0], on[1] - off[1], on[2] - off[2]);
+        let g_b = m.params().gravity;
+        assert!((fall.norm() - g_b).abs() < 1e-9, "{fall:?}");
+        for k in 3..6 {
+            assert!((on[k] - off[k]).abs() < 1e-12, "{on:?} against {off:?}");
+        }
     }
 
     #[test]
