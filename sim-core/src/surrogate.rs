@@ -77,8 +77,6 @@ pub struct SurrogateBody {
     pub blades: BladeInertia,
     /// Fuselage inertia about the cg in shaft axes (slug·ft²).
     pub fuselage_inertia: Mat3,
-    /// Fuselage plus blades (slug).
-    pub mass: f64,
     /// ν_β² − 1 = e S1 / S2: the flap frequency's excess over 1/rev that
     /// the hinge offset gives (no flap spring).
     pub flap_stiffness: f64,
@@ -140,7 +138,6 @@ impl SurrogateBody {
         SurrogateBody {
             blades,
             fuselage_inertia: i_f,
-            mass: p.fuselage_mass + blades.mass,
             flap_stiffness,
             lag_hinge,
             modes: LoadModes::at(p.rotor.nominal_speed, tau, &lag_hinge),
