@@ -486,8 +486,9 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         s.contains("in its cell (node + fraction to the next): μ "),
         "{s}"
     );
-    // Threshold 0 lists every value: 155 rows after the three header lines.
-    assert_eq!(s.lines().count(), 3 + 155, "{s}");
+    // Threshold 0 lists every value: one row each after the three header
+    // lines.
+    assert_eq!(s.lines().count(), 3 + rotor_map::layout::K, "{s}");
     // A 3-node map is far off somewhere between its nodes.
     let worst = s
         .lines()

@@ -389,6 +389,9 @@ impl Rig {
         // the flapping it drives), so those take one-sided differences from
         // the base.
         let (base, z0) = solve(m, pt, None)?;
+        // The periodic states of the roll and pitch rate solves, plus side
+        // then minus: the mixed derivative's corners start from them.
+        let mut rate_states: [[Vec<f64>; 2]; 2] = Default::default();
         for (j, delta) in deltas.iter().enumerate() {
             let shift = |sign: f64| {
                 let mut q = *pt;
@@ -408,7 +411,11 @@ impl Rig {
                 // The answer is nearly linear: the minus side starts from
                 // the plus side's periodic state mirrored about the base.
                 let guess: Vec<f64> = z0.iter().zip(&zp).map(|(b, p)| 2.0 * b - p).collect();
-                (solve(m, &shift(-1.0), Some(&guess))?.0, 2.0 * delta)
+                let (minus, zm) = solve(m, &shift(-1.0), Some(&guess))?;
+                if let Some(slot) = rate_states.get_mut(j.wrapping_sub(1)) {
+                    *slot = [zp, zm];
+                }
+                (minus, 2.0 * delta)
             };
             for k in 0..NQ {
                 out[SENS + j * NQ + k] = (plus[k] - minus[k]) / span;
@@ -421,6 +428,30 @@ impl Rig {
                     out[SENS + j * NQ + k] += self.apparent[k][col];
                 }
             }
+        }
+        // The in-plane rates together: their mixed second derivative, from
+        // the four corners (±δ, ±δ) about the node, each started from the
+        // two rate solves' periodic states superposed (0 plus, 1 minus).
+        let mut corner = |sp: usize, sq: usize| {
+            let sign = [1.0, -1.0];
+            let mut q = *pt;
+            q.rates.x += sign[sp] * DELTA_RATE;
+            q.rates.y += sign[sq] * DELTA_RATE;
+            let (a, b) = (&rate_states[0][sp], &rate_states[1][sq]);
+            let guess: Option<Vec<f64>> = (a.len() == z0.len() && b.len() == z0.len()).then(|| {
+                a.iter()
+                    .zip(b)
+                    .zip(&z0)
+                    .map(|((a, b), c)| a + b - c)
+                    .collect()
+            });
+            solve(m, &q, guess.as_deref()).map(|(v, _)| v)
+        };
+        let (pp, pm) = (corner(0, 0)?, corner(0, 1)?);
+        let (mp, mm) = (corner(1, 0)?, corner(1, 1)?);
+        for k in 0..NQ {
+            out[SENS + PQ * NQ + k] =
+                (pp[k] - pm[k] - mp[k] + mm[k]) / (4.0 * DELTA_RATE * DELTA_RATE);
         }
         Ok(Node {
             values: out,

@@ -36,7 +36,9 @@ pub const SIGNATURE: [u8; 8] = *b"RLRMAP\r\n";
 /// 7: the hover trim put on the trim line in the forward-flight wind frame
 ///    ([`crate::map::FORWARD`]): the shear's cyclic no longer flips sign
 ///    across the first μ cell, so the table's nodes there moved.
-pub const FORMAT_VERSION: u32 = 7;
+/// 8: the in-plane rates' mixed second derivative d²/dp_w dq_w at every
+///    node ([`crate::layout::PQ`]).
+pub const FORMAT_VERSION: u32 = 8;
 
 /// Lowercase hex SHA-256 of `bytes`.
 pub fn sha256_hex(bytes: &[u8]) -> String {

@@ -33,10 +33,18 @@ pub const NREV_SIN: usize = NQ + NLOADS;
 /// the body carries. The in-plane ones matter in turning flight: a body
 /// turning at r while flying at V accelerates its hub by rV sideways, and
 /// the blades, hinged in lag, follow that through the lag hinge.
+///
+/// Last (format 8), the mixed second derivative d²/dp_w dq_w (per
+/// (rad/s)²): near the retreating blade's stall the answers to roll and
+/// pitch rate do not add (docs/ROTOR_MAP.md, *The in-plane rates
+/// together*).
 pub const SENS: usize = NQ + 2 * NLOADS;
-pub const SENSITIVITIES: [&str; 10] = [
+pub const SENSITIVITIES: [&str; 11] = [
     "a1s_w", "p_w", "q_w", "r", "pdot_w", "qdot_w", "rdot", "ax_hub_w", "ay_hub_w", "az_hub",
+    "pq_w",
 ];
+/// The mixed rate sensitivity's block.
+pub const PQ: usize = 10;
 /// The first acceleration sensitivity.
 pub const FIRST_ACCELERATION: usize = 4;
 /// Values per node.

@@ -451,11 +451,14 @@ impl RotorMap {
         let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
         // The motion's sensitivities, in wind axes.
         let d = [f.w.a_w, p_w, q_w, q.rates.z];
+        // The in-plane rates together (format 8).
+        let pq = p_w * q_w;
         let val: [f64; NQ] = std::array::from_fn(|i| {
             t.at(i)
                 + (0..d.len())
                     .map(|j| t.at(SENS + j * NQ + i) * d[j])
                     .sum::<f64>()
+                + t.at(SENS + PQ * NQ + i) * pq
         });
         let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
         let nrev: [f64; NLOADS] =
@@ -655,5 +658,30 @@ mod tests {
         ];
         assert!(!m.header.axes.off_table([0.35, 0.11, 0.1, 0.0]).any());
         assert_eq!(m.header.axes.off_table([0.0, 0.11, 0.1, 0.0]).above, 0b0010);
+    }
+
+    /// Format 8: the mixed rate sensitivity adds d²V/dp_w dq_w · p_w q_w,
+    /// with the rates turned into the wind frame (here the wind along the
+    /// shaft frame's y: x_w = y and y_w = −x, so p_w = q and q_w = −p).
+    #[test]
+    fn the_mixed_rate_term_is_the_product_of_the_wind_axis_rates() {
+        let (roll, k) = (3, 1000.0);
+        let m = synthetic_by_value(|_, i| if i == SENS + PQ * NQ + roll { k } else { 0.0 });
+        let at = |p: f64, q: f64| {
+            m.answer(&HubQuery {
+                hub_air_velocity: Vec3::new(0.0, 150.0, -3.0),
+                rates: Vec3::new(p, q, 0.0),
+                ..HubQuery::default()
+            })
+            .unaccelerated
+        };
+        // One rate alone: no product.
+        assert_eq!(at(0.1, 0.0).moment, Vec3::ZERO);
+        assert_eq!(at(0.0, -0.2).moment, Vec3::ZERO);
+        // p_w q_w = (−0.2)(−0.1) = 0.02: a roll moment of 20 ft·lb about
+        // x_w, which is +y in shaft axes.
+        let l = at(0.1, -0.2);
+        assert!((l.moment.y - 20.0).abs() < 1e-9, "{:?}", l.moment);
+        assert!(l.moment.x.abs() < 1e-9 && l.force == Vec3::ZERO);
     }
 }

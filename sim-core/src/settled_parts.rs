@@ -20,6 +20,9 @@ use crate::state::{StateVector, QUAT, RATE, VEL};
 pub struct Part {
     pub name: &'static str,
     slots: &'static [usize],
+    /// Whether `slots` are the departures left at trim, every other one
+    /// taken, rather than the ones taken.
+    all_but: bool,
 }
 
 const U: usize = VEL;
@@ -33,8 +36,10 @@ const ALL: [usize; 10] = [U, V, W, P, Q, R, QUAT, QUAT + 1, QUAT + 2, QUAT + 3];
 
 /// The stick alone (no departure: what every other part includes when
 /// the stick is off its trim), each departure alone, then the pairs with w
-/// (the loading the stall follows), then all of them.
-pub const PARTS: [Part; 13] = [
+/// (the loading the stall follows), then all of them, then all but one
+/// (where a pair agrees and all do not, which departure the difference
+/// needs).
+pub const PARTS: [Part; 20] = [
     part("stick", &[]),
     part("u", &[U]),
     part("v", &[V]),
@@ -48,18 +53,40 @@ pub const PARTS: [Part; 13] = [
     part("q+w", &[Q, W]),
     part("p+q", &[P, Q]),
     part("all", &ALL),
+    all_but("all but u", &[U]),
+    all_but("all but v", &[V]),
+    all_but("all but w", &[W]),
+    all_but("all but p", &[P]),
+    all_but("all but q", &[Q]),
+    all_but("all but r", &[R]),
+    all_but("all but attitude", &ATTITUDE),
 ];
 
 const fn part(name: &'static str, slots: &'static [usize]) -> Part {
-    Part { name, slots }
+    Part {
+        name,
+        slots,
+        all_but: false,
+    }
+}
+
+/// Every departure but `slots`.
+const fn all_but(name: &'static str, slots: &'static [usize]) -> Part {
+    Part {
+        name,
+        slots,
+        all_but: true,
+    }
 }
 
 impl Part {
     /// The trim's state with this part's slots taken from `flown`.
     pub fn applied(&self, trim: &StateVector, flown: &StateVector) -> StateVector {
         let mut s = *trim;
-        for &i in self.slots {
-            s.x[i] = flown.x[i];
+        for i in ALL {
+            if self.slots.contains(&i) != self.all_but {
+                s.x[i] = flown.x[i];
+            }
         }
         s
     }
@@ -153,7 +180,19 @@ mod tests {
         let s = q_w.expect("the q+w part");
         let set: Vec<usize> = (0..s.x.len()).filter(|&i| s.x[i] == 2.0).collect();
         assert_eq!(set, vec![W, Q]);
-        let all = PARTS[PARTS.len() - 1].applied(&trim, &flown);
-        assert_eq!(all.x.iter().filter(|&&x| x == 2.0).count(), 10);
+        let part = |name: &str| {
+            let p = PARTS.iter().find(|p| p.name == name);
+            p.map(|p| p.applied(&trim, &flown)).expect(name)
+        };
+        assert_eq!(part("all").x.iter().filter(|&&x| x == 2.0).count(), 10);
+        // Each "all but" leaves exactly its own slots at trim.
+        for (name, left) in [
+            ("all but v", vec![V]),
+            ("all but attitude", ATTITUDE.to_vec()),
+        ] {
+            let s = part(name);
+            let at_trim: Vec<usize> = ALL.iter().copied().filter(|&i| s.x[i] != 2.0).collect();
+            assert_eq!(at_trim, left, "{name}");
+        }
     }
 }

@@ -101,13 +101,13 @@ impl SettledReport {
                 d(b.blade_element_as_flown[3])
             );
             s.push_str(
-                "  part              ṗ                 q̇                 ṙ                 ẇ\n",
+                "  part                     ṗ                 q̇                 ṙ                 ẇ\n",
             );
             for r in &b.parts {
                 let (be, m) = (&r.blade_element, &r.map);
                 let _ = writeln!(
                     s,
-                    "  {:<9} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2}",
+                    "  {:<16} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2}",
                     r.part,
                     d(be[3]),
                     d(m[3]),
