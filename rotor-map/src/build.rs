@@ -412,8 +412,9 @@ impl Rig {
                 // the plus side's periodic state mirrored about the base.
                 let guess: Vec<f64> = z0.iter().zip(&zp).map(|(b, p)| 2.0 * b - p).collect();
                 let (minus, zm) = solve(m, &shift(-1.0), Some(&guess))?;
-                if let Some(slot) = rate_states.get_mut(j.wrapping_sub(1)) {
-                    *slot = [zp, zm];
+                // j = 1 and 2 are the roll and pitch rates.
+                if matches!(j, 1 | 2) {
+                    rate_states[j - 1] = [zp, zm];
                 }
                 (minus, 2.0 * delta)
             };
