@@ -10,6 +10,7 @@
 //! `cargo run --release -p rotor-map --example rate_and_acceleration -- [CONFIG] [KT]`
 //! (run from the repository root; defaults configs/psh.toml, 115 kt).
 
+use sim_core::settled_parts::revolution_mean;
 use sim_core::trim::{trim, trimmed_model, TrimCondition, TrimOptions};
 use sim_core::vec3::Vec3;
 use sim_core::{BodyMode, Model, Stick};
@@ -27,26 +28,17 @@ struct Settled {
 }
 
 fn settled(m: &mut Model) -> Result<Settled, Box<dyn Error>> {
-    let spr = m.params().steps_per_rev;
-    let u = Stick::default();
-    let w = 1.0 / spr as f64;
-    let mut out = Settled {
-        acc: [0.0; 6],
-        force: Vec3::ZERO,
-        moment: Vec3::ZERO,
-    };
-    for n in 0..(SETTLE_REVS + 1) * spr {
-        if n >= SETTLE_REVS * spr {
-            let o = m.outputs(&u);
-            for (a, x) in out.acc.iter_mut().zip(o.accelerations()) {
-                *a += x * w;
-            }
-            out.force += o.hub_force * w;
-            out.moment += o.hub_moment * w;
-        }
-        m.step(&u)?;
-    }
-    Ok(out)
+    let mean = revolution_mean(m, &Stick::default(), SETTLE_REVS, |o| {
+        let [a0, a1, a2, a3, a4, a5] = o.accelerations();
+        let (f, l) = (o.hub_force, o.hub_moment);
+        [a0, a1, a2, a3, a4, a5, f.x, f.y, f.z, l.x, l.y, l.z]
+    })?;
+    let v = |k: usize| Vec3::new(mean[k], mean[k + 1], mean[k + 2]);
+    Ok(Settled {
+        acc: std::array::from_fn(|k| mean[k]),
+        force: v(6),
+        moment: v(9),
+    })
 }
 
 fn main() -> Result<(), Box<dyn Error>> {

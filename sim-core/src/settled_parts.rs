@@ -10,7 +10,8 @@
 //! separates the two (docs/ROTOR_MAP_LOG.md, *Session 27*).
 
 use crate::controls::Stick;
-use crate::dynamics::BodyMode;
+use crate::dynamics::{BodyMode, Outputs};
+use crate::error::StepError;
 use crate::instant::Accelerations;
 use crate::model::Model;
 use crate::state::{StateVector, QUAT, RATE, VEL};
@@ -110,16 +111,30 @@ pub fn settled(
 ) -> Result<Accelerations, SettleError> {
     let mut m = model.clone();
     m.set_body_mode(BodyMode::Held);
+    revolution_mean(&mut m, u, revs, Outputs::accelerations)
+        .map_err(|_| SettleError::Diverged(part))
+}
+
+/// What `of` reads from the outputs of `m`, stick `u` held, in whatever
+/// body mode `m` is in: the rotor run `revs` revolutions, then the mean
+/// over the next one (a held or clamped rotor's answer, free of its N/rev
+/// part).
+pub fn revolution_mean<const N: usize>(
+    m: &mut Model,
+    u: &Stick,
+    revs: usize,
+    of: impl Fn(&Outputs) -> [f64; N],
+) -> Result<[f64; N], StepError> {
     let spr = m.params().steps_per_rev;
-    let mut mean = [0.0; 6];
+    let mut mean = [0.0; N];
     for n in 0..(revs + 1) * spr {
         if n >= revs * spr {
-            let a = m.outputs(u).accelerations();
-            for k in 0..6 {
+            let a = of(&m.outputs(u));
+            for k in 0..N {
                 mean[k] += a[k] / spr as f64;
             }
         }
-        m.step(u).map_err(|_| SettleError::Diverged(part))?;
+        m.step(u)?;
     }
     Ok(mean)
 }

@@ -100,9 +100,16 @@ impl SettledReport {
                 d(x[5]),
                 d(b.blade_element_as_flown[3])
             );
-            s.push_str(
-                "  part                     ṗ                 q̇                 ṙ                 ẇ\n",
-            );
+            // Each quantity's title over the blade-element column of its
+            // "blade-element / map" pair, after the part's column.
+            let mut header = format!("  {:<16}", "part");
+            for (k, title) in ["ṗ", "q̇", "ṙ", "ẇ"].into_iter().enumerate() {
+                let gap = if k == 0 { 9 } else { 19 };
+                header += &" ".repeat(gap - shown_width(title));
+                header += title;
+            }
+            s.push_str(&header);
+            s.push('\n');
             for r in &b.parts {
                 let (be, m) = (&r.blade_element, &r.map);
                 let _ = writeln!(
@@ -122,6 +129,14 @@ impl SettledReport {
         }
         s
     }
+}
+
+/// How many columns `s` takes on a terminal: its characters less the
+/// combining marks (q̇ is q and a combining dot, one column).
+fn shown_width(s: &str) -> usize {
+    s.chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count()
 }
 
 pub fn run(a: &SettledArgs) -> Result<SettledReport> {
@@ -201,4 +216,16 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
             .with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shown_width;
+
+    #[test]
+    fn a_combining_dot_takes_no_column() {
+        assert_eq!(shown_width("ṗ"), 1);
+        assert_eq!(shown_width("q̇"), 1);
+        assert_eq!(shown_width("part"), 4);
+    }
 }
