@@ -102,9 +102,10 @@ impl SettledReport {
             );
             // Each quantity's title over the blade-element column of its
             // "blade-element / map" pair, after the part's column.
-            let mut header = format!("  {:<16}", "part");
+            let mut header = format!("  {:<PART_COLUMN$}", "part");
             for (k, title) in ["ṗ", "q̇", "ṙ", "ẇ"].into_iter().enumerate() {
-                let gap = if k == 0 { 9 } else { 19 };
+                // " be" first; " / map be" between the pairs.
+                let gap = if k == 0 { 1 + NUMBER } else { 3 + 2 * NUMBER };
                 header += &" ".repeat(gap - shown_width(title));
                 header += title;
             }
@@ -112,24 +113,25 @@ impl SettledReport {
             s.push('\n');
             for r in &b.parts {
                 let (be, m) = (&r.blade_element, &r.map);
-                let _ = writeln!(
-                    s,
-                    "  {:<16} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2} {:>8.2} /{:>8.2}",
-                    r.part,
-                    d(be[3]),
-                    d(m[3]),
-                    d(be[4]),
-                    d(m[4]),
-                    d(be[5]),
-                    d(m[5]),
-                    be[2],
-                    m[2]
-                );
+                let _ = write!(s, "  {:<PART_COLUMN$}", r.part);
+                for (x, y) in [
+                    (d(be[3]), d(m[3])),
+                    (d(be[4]), d(m[4])),
+                    (d(be[5]), d(m[5])),
+                    (be[2], m[2]),
+                ] {
+                    let _ = write!(s, " {x:>NUMBER$.2} /{y:>NUMBER$.2}");
+                }
+                s.push('\n');
             }
         }
         s
     }
 }
+
+/// Width of the settled table's part column, and of each number in it.
+const PART_COLUMN: usize = 16;
+const NUMBER: usize = 8;
 
 /// How many columns `s` takes on a terminal: its characters less the
 /// combining marks (q̇ is q and a combining dot, one column).
