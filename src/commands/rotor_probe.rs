@@ -66,6 +66,11 @@ pub struct ProbeReport {
     pub dw_ft_s: f64,
     /// (μ, μz, θ0, B1s_w) of the trim on the map's axes.
     pub coordinates: [f64; 4],
+    /// The trim's lateral cyclic A1s_w (rad, wind axes). The nodes, and
+    /// so this probe's solved rotor, sit at A1s_w = 0; the map adds the
+    /// rest by its sensitivity, which this probe does not judge
+    /// (docs/ROTOR_MAP_LOG.md, *Session 33*).
+    pub lateral_cyclic_w: f64,
     /// Where in its cell the trim lies: per axis the low node's index and
     /// the fraction of the way to the next (0 on a node line).
     pub cell: [(usize, f64); 4],
@@ -102,7 +107,8 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let mut state = *m.state();
     state.x[sim_core::state::VEL + 2] += a.dw;
     let q = sim_core::surrogate::hub_query(m.params(), &state, &Stick::default());
-    let x = map.coordinates(&q);
+    let wind = rotor_map::map::WindFrame::of(&q, map.header.tip_speed_ft_s);
+    let x = wind.x;
     let interp = map.interpolate(x);
     let reference = rotor_map::build::reference(&be, x, rotor_map::build::Method::Shoot)?;
     let names = names();
@@ -151,6 +157,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         airspeed_kt: a.speed,
         dw_ft_s: a.dw,
         coordinates: x,
+        lateral_cyclic_w: wind.a_w,
         cell: cells,
         cell_nodes: std::array::from_fn(|d| {
             let a = axes.all()[d];
@@ -177,7 +184,7 @@ impl ProbeReport {
         let x = self.coordinates;
         let c = self.cell;
         let mut s = format!(
-            "blade-element trim at {} kt{} sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
+            "blade-element trim at {} kt{} sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nits lateral cyclic A1s_w {:+.2}° is not compared: the nodes and the solved rotor here are at 0\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
             self.airspeed_kt,
             if self.dw_ft_s == 0.0 {
                 String::new()
@@ -188,6 +195,7 @@ impl ProbeReport {
             x[1],
             x[2].to_degrees(),
             x[3].to_degrees(),
+            self.lateral_cyclic_w.to_degrees(),
             c[0].0,
             c[0].1,
             c[1].0,
