@@ -139,6 +139,24 @@ pub fn revolution_mean<const N: usize>(
     Ok(mean)
 }
 
+/// What `of` reads from `trimmed` (not moved) held at state `s`, stick
+/// `u` held, its rotor started at its quasi-static values (a surrogate's)
+/// or from the trim's orbit (a blade-element rotor's), run `revs`
+/// revolutions and averaged over the next.
+pub fn held_mean<const N: usize>(
+    trimmed: &Model,
+    s: StateVector,
+    u: &Stick,
+    revs: usize,
+    of: impl Fn(&Outputs) -> [f64; N],
+) -> Result<[f64; N], StepError> {
+    let mut m = trimmed.clone();
+    m.set_state(s);
+    m.settle_rotor();
+    m.set_body_mode(BodyMode::Held);
+    revolution_mean(&mut m, u, revs, of)
+}
+
 /// The settled answers at a flown state, part by part.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Increments {
@@ -161,10 +179,8 @@ pub fn increments(
     revs: usize,
 ) -> Result<Increments, SettleError> {
     let held = |s: StateVector, u: &Stick, name: &'static str| {
-        let mut m = trimmed.clone();
-        m.set_state(s);
-        m.settle_rotor();
-        settled(&m, u, revs, name)
+        held_mean(trimmed, s, u, revs, Outputs::accelerations)
+            .map_err(|_| SettleError::Diverged(name))
     };
     let at_trim = held(*trimmed.state(), &Stick::default(), "trim")?;
     let parts = PARTS

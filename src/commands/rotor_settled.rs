@@ -12,7 +12,7 @@ use crate::commands::rotor::{vehicle, RotorArgs};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use sim_core::instant::Accelerations;
-use sim_core::settled_parts::increments;
+use sim_core::settled_parts::{held_mean, increments};
 use sim_core::state::{RATE, VEL};
 use sim_core::trim::trimmed_model;
 use std::fmt::Write as _;
@@ -67,6 +67,19 @@ pub struct StateBlock {
     /// less its settled trim.
     pub blade_element_as_flown: Accelerations,
     pub parts: Vec<PartRow>,
+    /// The tip-path plane's longitudinal and lateral tilt (a1s, b1s, deg,
+    /// shaft axes) at the flown state, held and settled: the quasi-static
+    /// flapping each rotor's flap dynamics go to. Beside the
+    /// blade-element's as flown, it tells an error in where the map's
+    /// flapping goes from one in how it gets there.
+    pub tip_path_plane: TipPathPlaneRow,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TipPathPlaneRow {
+    pub blade_element_as_flown: [f64; 2],
+    pub blade_element: [f64; 2],
+    pub map: [f64; 2],
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -124,6 +137,18 @@ impl SettledReport {
                 }
                 s.push('\n');
             }
+            let t = &b.tip_path_plane;
+            let _ = writeln!(
+                s,
+                "  tip-path plane a1s b1s (deg), all held and settled: blade-element {:+.3} {:+.3} \
+                 (as flown {:+.3} {:+.3}) / map {:+.3} {:+.3}",
+                t.blade_element[0],
+                t.blade_element[1],
+                t.blade_element_as_flown[0],
+                t.blade_element_as_flown[1],
+                t.map[0],
+                t.map[1]
+            );
         }
         s
     }
@@ -176,6 +201,16 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
                 .with_context(|| format!("at t = {t} s"))
         });
         let (be, mp) = (be?, mp?);
+        let tilt = |o: &sim_core::dynamics::Outputs| [o.tpp[1], o.tpp[2]].map(f64::to_degrees);
+        let [tpp_be, tpp_map] = [&models[0], &models[1]].map(|m| {
+            held_mean(m, step.state, &step.stick, a.settle_revs, tilt)
+                .with_context(|| format!("the tip-path plane at t = {t} s"))
+        });
+        let tip_path_plane = TipPathPlaneRow {
+            blade_element_as_flown: tilt(&step.outputs),
+            blade_element: tpp_be?,
+            map: tpp_map?,
+        };
         let as_flown = step.outputs.accelerations();
         let x = |i: usize| step.state.x[i] - trim_state.x[i];
         states.push(StateBlock {
@@ -205,6 +240,7 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
                     map: *m,
                 })
                 .collect(),
+            tip_path_plane,
         });
     }
     let report = SettledReport {
