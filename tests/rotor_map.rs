@@ -486,13 +486,15 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         s.contains("in its cell (node + fraction to the next): μ "),
         "{s}"
     );
-    // Threshold 0 lists every value: one row each after the three header
-    // lines.
-    assert_eq!(s.lines().count(), 3 + rotor_map::layout::K, "{s}");
+    // Threshold 0 lists every value: one row each after the four header
+    // lines; then the whole answer's two header lines and its NQ rows.
+    let (k, nq) = (rotor_map::layout::K, rotor_map::layout::NQ);
+    assert_eq!(s.lines().count(), 4 + k + 2 + nq, "{s}");
     // A 3-node map is far off somewhere between its nodes.
     let worst = s
         .lines()
-        .skip(3)
+        .skip(4)
+        .take(k)
         .filter_map(|l| l.split_whitespace().nth(3)?.parse::<f64>().ok())
         .fold(0.0, f64::max);
     assert!(worst > 10.0, "worst error {worst} % on a 3-node map");
@@ -592,6 +594,50 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
         let o = probe(&[&format!("--dw={bad}")]);
         assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
         assert!(stderr(&o).contains("--dw"), "{}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
+    // --rates: the whole answer (the nodes and their sensitivities) at a
+    // body pitch rate, against the rotor solved at it. Both rotors' hub
+    // pitch moment opposes the rate (pitch damping: the disc lags behind
+    // the shaft), by the same sign in wind axes, where q_w is ±10 deg/s.
+    let whole = |s: &str, name: &str| -> (f64, f64) {
+        let r: Vec<f64> = s
+            .lines()
+            .skip_while(|l| !l.starts_with("the whole answer at the query"))
+            .find(|l| l.starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("no whole {name} in {s}"))
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        (r[0], r[1])
+    };
+    let with_rates = |r: &str| {
+        let o = probe(&[&format!("--rates={r}")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let (still, pitching) = (with_rates("0,0,0"), with_rates("0,10,0"));
+    let q_w: f64 = pitching
+        .lines()
+        .find(|l| l.starts_with("the whole answer at the query"))
+        .and_then(|l| l.split("rates p_w q_w r ").nth(1))
+        .and_then(|r| r.split_whitespace().nth(1)?.parse().ok())
+        .unwrap_or_else(|| panic!("no q_w in {pitching}"));
+    assert!((q_w.abs() - 10.0).abs() < 0.5, "q_w {q_w} deg/s");
+    let (m0, m1) = (
+        whole(&still, "moment_y_ftlb"),
+        whole(&pitching, "moment_y_ftlb"),
+    );
+    for (who, d) in [("map", m1.0 - m0.0), ("blade-element", m1.1 - m0.1)] {
+        assert!(
+            d * q_w < 0.0 && d.abs() > 100.0,
+            "{who}: ΔM_y {d} ft·lb at q_w {q_w}"
+        );
+    }
+    for bad in ["0,0,90", "1,2", "nan,0,0"] {
+        let o = probe(&[&format!("--rates={bad}")]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains("--rates"), "{}", stderr(&o));
         assert!(o.stdout.is_empty());
     }
 }

@@ -632,12 +632,28 @@ pub fn build(
 /// For judging a map's interpolation ([`crate::RotorMap::interpolate`]);
 /// `method` is how its periodic solutions are found.
 pub fn reference(p: &Params, x: [f64; 4], method: Method) -> Result<[f64; K], MapError> {
+    reference_at(p, x, 0.0, Vec3::ZERO, method)
+}
+
+/// [`reference`] at lateral cyclic `a1s` (wind axes, rad) and hub rates
+/// `rates` (wind axes, rad/s): what the map's whole answer there
+/// ([`crate::RotorMap::answer_values`]), its nodes and their
+/// sensitivities, stands for.
+pub fn reference_at(
+    p: &Params,
+    x: [f64; 4],
+    a1s: f64,
+    rates: Vec3,
+    method: Method,
+) -> Result<[f64; K], MapError> {
     let mut rig = Rig::new(p)?;
     rig.method = method;
     let mut m = Model::new(rig.params.clone());
     m.set_body_mode(BodyMode::Clamped);
     let cold = *m.state();
-    let pt = Point::at(x);
+    let mut pt = Point::at(x);
+    pt.a1s = a1s;
+    pt.rates = rates;
     rig.node(&mut m, &cold, &pt, Start::Cold, None)
         .map(|n| n.values)
         .map_err(|reason| MapError::BuildDiverged {

@@ -275,6 +275,12 @@ impl WindFrame {
             x: [v_xy / tip_speed, v.z / tip_speed, q.collective, b_w],
         }
     }
+
+    /// Hub rates (shaft axes, rad/s) in wind axes.
+    pub fn rates(&self, w: Vec3) -> Vec3 {
+        let (p_w, q_w) = turn(w.x, w.y, self.c, -self.s);
+        Vec3::new(p_w, q_w, w.z)
+    }
 }
 
 /// out += Σ_c w_c · table[start_c ..]. Each value's sum runs over the
@@ -443,23 +449,43 @@ impl RotorSurrogate for RotorMap {
 }
 
 impl RotorMap {
-    /// The answer to `q` from the `needed` values.
-    fn answer_with(&self, q: &HubQuery, needed: Needed) -> HubAnswer {
+    /// The answer to `q` in the table's own terms: the NQ averaged
+    /// quantities in wind axes, unaccelerated (what a node solved at `q`'s
+    /// coordinates, lateral cyclic and rates would hold;
+    /// [`crate::build::reference`]).
+    pub fn answer_values(&self, q: &HubQuery) -> [f64; NQ] {
         let f = self.frame(q);
-        let t = self.interpolate_cells(&f.cells, needed);
-        let (c, s) = (f.w.c, f.w.s);
-        let (p_w, q_w) = turn(q.rates.x, q.rates.y, c, -s);
+        let t = self.interpolate_cells(&f.cells, Needed::All);
+        Self::values(&f, &t, q)
+    }
+
+    /// The averaged quantities at `q` (wind axes): the interpolated values
+    /// and their sensitivities to the lateral cyclic and the rates.
+    fn values(f: &Frame, t: &Sums, q: &HubQuery) -> [f64; NQ] {
+        let Vec3 {
+            x: p_w,
+            y: q_w,
+            z: r,
+        } = f.w.rates(q.rates);
         // The motion's sensitivities, in wind axes.
-        let d = [f.w.a_w, p_w, q_w, q.rates.z];
+        let d = [f.w.a_w, p_w, q_w, r];
         // The in-plane rates together (format 8).
         let pq = p_w * q_w;
-        let val: [f64; NQ] = std::array::from_fn(|i| {
+        std::array::from_fn(|i| {
             t.at(i)
                 + (0..d.len())
                     .map(|j| t.at(SENS + j * NQ + i) * d[j])
                     .sum::<f64>()
                 + t.at(SENS + PQ * NQ + i) * pq
-        });
+        })
+    }
+
+    /// The answer to `q` from the `needed` values.
+    fn answer_with(&self, q: &HubQuery, needed: Needed) -> HubAnswer {
+        let f = self.frame(q);
+        let t = self.interpolate_cells(&f.cells, needed);
+        let (c, s) = (f.w.c, f.w.s);
+        let val = Self::values(&f, &t, q);
         let (cn, sn) = f.nrev(self.header.blades, q.azimuth);
         let nrev: [f64; NLOADS] =
             std::array::from_fn(|i| t.at(NREV_COS + i) * cn + t.at(NREV_SIN + i) * sn);

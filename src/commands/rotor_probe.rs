@@ -41,7 +41,16 @@ pub struct ProbeArgs {
     /// trim line, where a derivative such as M_w is read.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub dw: f64,
+    /// And by these body rates p,q,r (deg/s): the map's whole answer (its
+    /// sensitivities to the rates added) against the rotor solved at them.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true,
+          default_values_t = [0.0, 0.0, 0.0])]
+    pub rates: Vec<f64>,
 }
+
+/// The largest body rate `--rates` takes (deg/s): a manoeuvre's, past
+/// which the solved rotor is a long way from any node.
+const MAX_RATE_DEG_S: f64 = 60.0;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ProbeValue {
@@ -59,6 +68,16 @@ pub struct ProbeValue {
     pub corners: Vec<f64>,
 }
 
+/// One averaged quantity of the whole answer at the query.
+#[derive(Debug, Clone, Serialize)]
+pub struct WholeValue {
+    pub name: String,
+    pub map: f64,
+    pub blade_element: f64,
+    /// |map − blade-element| over |blade-element|, %.
+    pub error_pct: f64,
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct ProbeReport {
     pub airspeed_kt: f64,
@@ -69,8 +88,17 @@ pub struct ProbeReport {
     /// The trim's lateral cyclic A1s_w (rad, wind axes). The nodes, and
     /// so this probe's solved rotor, sit at A1s_w = 0; the map adds the
     /// rest by its sensitivity, which this probe does not judge
-    /// (docs/ROTOR_MAP_LOG.md, *Session 33*).
+    /// (docs/ROTOR_MAP_LOG.md, *Session 33*); [`ProbeReport::whole`] does.
     pub lateral_cyclic_w: f64,
+    /// The body rates added (rad/s), and the hub's in wind axes.
+    pub rates: [f64; 3],
+    pub rates_w: [f64; 3],
+    /// The map's whole answer at the query (interpolated nodes plus their
+    /// sensitivities to the lateral cyclic and the rates; unaccelerated,
+    /// wind axes) against the rotor solved at the query's lateral cyclic
+    /// and rates: what the flight reads, where `values` judges only the
+    /// interpolation.
+    pub whole: Vec<WholeValue>,
     /// Where in its cell the trim lies: per axis the low node's index and
     /// the fraction of the way to the next (0 on a node line).
     pub cell: [(usize, f64); 4],
@@ -85,6 +113,16 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         anyhow::bail!(
             "--dw {} is not a displacement of the normal velocity within ±{MAX_DW_FT_S} ft/s",
             a.dw
+        );
+    }
+    if a.rates.len() != 3
+        || a.rates
+            .iter()
+            .any(|r| !r.is_finite() || r.abs() > MAX_RATE_DEG_S)
+    {
+        anyhow::bail!(
+            "--rates {:?} is not three body rates p,q,r within ±{MAX_RATE_DEG_S} deg/s",
+            a.rates
         );
     }
     if let Some(n) = &a.corners {
@@ -106,12 +144,28 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let m = trimmed_model(&be, &t);
     let mut state = *m.state();
     state.x[sim_core::state::VEL + 2] += a.dw;
+    let rates: [f64; 3] = std::array::from_fn(|i| a.rates[i].to_radians());
+    for (i, r) in rates.iter().enumerate() {
+        state.x[sim_core::state::RATE + i] += r;
+    }
     let q = sim_core::surrogate::hub_query(m.params(), &state, &Stick::default());
     let wind = rotor_map::map::WindFrame::of(&q, map.header.tip_speed_ft_s);
     let x = wind.x;
     let interp = map.interpolate(x);
     let reference = rotor_map::build::reference(&be, x, rotor_map::build::Method::Shoot)?;
+    let rates_w = wind.rates(q.rates);
+    let solved =
+        rotor_map::build::reference_at(&be, x, wind.a_w, rates_w, rotor_map::build::Method::Shoot)?;
+    let answer = map.answer_values(&q);
     let names = names();
+    let whole = (0..NQ)
+        .map(|k| WholeValue {
+            name: names[k].clone(),
+            map: answer[k],
+            blade_element: solved[k],
+            error_pct: 100.0 * (answer[k] - solved[k]).abs() / solved[k].abs().max(1e-12),
+        })
+        .collect();
     // Families: the averaged quantities, the N/rev block, each sensitivity.
     let family = |k: usize| {
         if k < SENS {
@@ -158,6 +212,9 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         dw_ft_s: a.dw,
         coordinates: x,
         lateral_cyclic_w: wind.a_w,
+        rates,
+        rates_w: rates_w.to_array(),
+        whole,
         cell: cells,
         cell_nodes: std::array::from_fn(|d| {
             let a = axes.all()[d];
@@ -184,7 +241,7 @@ impl ProbeReport {
         let x = self.coordinates;
         let c = self.cell;
         let mut s = format!(
-            "blade-element trim at {} kt{} sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nits lateral cyclic A1s_w {:+.2}° is not compared: the nodes and the solved rotor here are at 0\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
+            "blade-element trim at {} kt{} sits at μ {:.4}, μz {:+.4}, θ0 {:.2}°, B1s_w {:+.2}°\nthe nodes, and the rotor solved to judge them, are at A1s_w 0 and no rates (the query's A1s_w {:+.2}° is in the whole answer below)\nin its cell (node + fraction to the next): μ {}+{:.3}, μz {}+{:.3}, θ0 {}+{:.3}, B1s {}+{:.3}\n{:<34} {:>12} {:>13} {:>7}  {:>25} steepest\n",
             self.airspeed_kt,
             if self.dw_ft_s == 0.0 {
                 String::new()
@@ -220,6 +277,30 @@ impl ProbeReport {
                 v.corner_range().0,
                 v.corner_range().1,
                 v.steepest_axis
+            );
+        }
+        let d = f64::to_degrees;
+        let w = self.rates_w;
+        s += &format!(
+            "the whole answer at the query: A1s_w {:+.2}°, rates p_w q_w r {:+.2} {:+.2} {:+.2} deg/s (unaccelerated, wind axes)\n{:<34} {:>12} {:>13} {:>12} {:>7}\n",
+            d(self.lateral_cyclic_w),
+            d(w[0]),
+            d(w[1]),
+            d(w[2]),
+            "value",
+            "map",
+            "blade-element",
+            "difference",
+            "error %"
+        );
+        for v in &self.whole {
+            s += &format!(
+                "{:<34} {:>12.4e} {:>13.4e} {:>+12.4e} {:>7.1}\n",
+                v.name,
+                v.map,
+                v.blade_element,
+                v.map - v.blade_element,
+                v.error_pct
             );
         }
         s
