@@ -551,16 +551,20 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
     // --dw: the same trim displaced in w. Air up through the disc (w > 0,
     // body axes) lowers μz by dw / ΩR and raises the thrust, in the map as
     // in the blade-element rotor.
-    let value = |s: &str, name: &str| -> (f64, f64) {
+    // (map, blade-element) of row `name`, the first after a line starting
+    // with `after` ("" for the node list).
+    let row = |s: &str, after: &str, name: &str| -> (f64, f64) {
         let r: Vec<f64> = s
             .lines()
+            .skip_while(|l| !l.starts_with(after))
             .find(|l| l.starts_with(&format!("{name} ")))
-            .unwrap_or_else(|| panic!("no {name} in {s}"))
+            .unwrap_or_else(|| panic!("no {name} after {after:?} in {s}"))
             .split_whitespace()
             .filter_map(|w| w.parse().ok())
             .collect();
         (r[0], r[1])
     };
+    let value = |s: &str, name: &str| row(s, "", name);
     let mu_z = |s: &str| -> f64 {
         let l = s.lines().next().unwrap();
         l.split("μz ")
@@ -600,17 +604,7 @@ fn issue6_probe_sets_the_map_beside_the_blade_element_rotor() {
     // body pitch rate, against the rotor solved at it. Both rotors' hub
     // pitch moment opposes the rate (pitch damping: the disc lags behind
     // the shaft), by the same sign in wind axes, where q_w is ±10 deg/s.
-    let whole = |s: &str, name: &str| -> (f64, f64) {
-        let r: Vec<f64> = s
-            .lines()
-            .skip_while(|l| !l.starts_with("the whole answer at the query"))
-            .find(|l| l.starts_with(&format!("{name} ")))
-            .unwrap_or_else(|| panic!("no whole {name} in {s}"))
-            .split_whitespace()
-            .filter_map(|w| w.parse().ok())
-            .collect();
-        (r[0], r[1])
-    };
+    let whole = |s: &str, name: &str| row(s, "the whole answer at the query", name);
     let with_rates = |r: &str| {
         let o = probe(&[&format!("--rates={r}")]);
         assert!(o.status.success(), "{}", stderr(&o));

@@ -452,7 +452,7 @@ impl RotorMap {
     /// The answer to `q` in the table's own terms: the NQ averaged
     /// quantities in wind axes, unaccelerated (what a node solved at `q`'s
     /// coordinates, lateral cyclic and rates would hold;
-    /// [`crate::build::reference`]).
+    /// [`crate::build::reference_at`]).
     pub fn answer_values(&self, q: &HubQuery) -> [f64; NQ] {
         let f = self.frame(q);
         let t = self.interpolate_cells(&f.cells, Needed::All);
