@@ -889,6 +889,17 @@ fn issue6_settled_parts_split_a_flown_state_by_departure() {
             }
         }
     }
+    // At the trim the blade-element flapping settles where it flies: the
+    // tip-path plane held and settled is the one flown (a 4-per-rev
+    // ripple apart), in deg.
+    let tpp = &states[0]["tip_path_plane"];
+    for k in 0..2 {
+        let (settled, flown) = (
+            tpp["blade_element"][k].as_f64().unwrap(),
+            tpp["blade_element_as_flown"][k].as_f64().unwrap(),
+        );
+        assert!((settled - flown).abs() < 0.05, "{tpp}");
+    }
     // At 0.5 s of the lateral step, with the stick still held: the roll
     // rate's part less the stick's, over the roll rate, is the settled roll
     // damping L_p (`rotor-map instant` at 115 kt: −6.58 /s).

@@ -164,6 +164,10 @@ pub struct Increments {
     pub at_trim: Accelerations,
     /// Each of [`PARTS`], settled, less `at_trim`.
     pub parts: Vec<(&'static str, Accelerations)>,
+    /// Each part's tip-path plane, settled: the longitudinal and lateral
+    /// tilt (a1s, b1s, rad, shaft axes) its flapping goes to, in the order
+    /// of `parts`.
+    pub tip_path_plane: Vec<[f64; 2]>,
 }
 
 /// Each part's settled accelerations less the trim's, for `trimmed` (a
@@ -178,19 +182,28 @@ pub fn increments(
     u: &Stick,
     revs: usize,
 ) -> Result<Increments, SettleError> {
-    let held = |s: StateVector, u: &Stick, name: &'static str| {
-        held_mean(trimmed, s, u, revs, Outputs::accelerations)
-            .map_err(|_| SettleError::Diverged(name))
+    // The six accelerations, then the tip-path plane's tilt.
+    let read = |o: &Outputs| {
+        let [a0, a1, a2, a3, a4, a5] = o.accelerations();
+        [a0, a1, a2, a3, a4, a5, o.tpp[1], o.tpp[2]]
     };
-    let at_trim = held(*trimmed.state(), &Stick::default(), "trim")?;
-    let parts = PARTS
-        .iter()
-        .map(|part| {
-            let a = held(part.applied(trimmed.state(), flown), u, part.name)?;
-            Ok((part.name, std::array::from_fn(|k| a[k] - at_trim[k])))
-        })
-        .collect::<Result<_, SettleError>>()?;
-    Ok(Increments { at_trim, parts })
+    let held = |s: StateVector, u: &Stick, name: &'static str| {
+        held_mean(trimmed, s, u, revs, read).map_err(|_| SettleError::Diverged(name))
+    };
+    let trim = held(*trimmed.state(), &Stick::default(), "trim")?;
+    let at_trim: Accelerations = std::array::from_fn(|k| trim[k]);
+    let mut parts = Vec::with_capacity(PARTS.len());
+    let mut tip_path_plane = Vec::with_capacity(PARTS.len());
+    for part in &PARTS {
+        let a = held(part.applied(trimmed.state(), flown), u, part.name)?;
+        parts.push((part.name, std::array::from_fn(|k| a[k] - at_trim[k])));
+        tip_path_plane.push([a[6], a[7]]);
+    }
+    Ok(Increments {
+        at_trim,
+        parts,
+        tip_path_plane,
+    })
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use crate::commands::rotor::{vehicle, RotorArgs};
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use sim_core::instant::Accelerations;
-use sim_core::settled_parts::{held_mean, increments};
+use sim_core::settled_parts::{increments, Increments};
 use sim_core::state::{RATE, VEL};
 use sim_core::trim::trimmed_model;
 use std::fmt::Write as _;
@@ -201,15 +201,18 @@ pub fn run(a: &SettledArgs) -> Result<SettledReport> {
                 .with_context(|| format!("at t = {t} s"))
         });
         let (be, mp) = (be?, mp?);
-        let tilt = |o: &sim_core::dynamics::Outputs| [o.tpp[1], o.tpp[2]].map(f64::to_degrees);
-        let [tpp_be, tpp_map] = [&models[0], &models[1]].map(|m| {
-            held_mean(m, step.state, &step.stick, a.settle_revs, tilt)
-                .with_context(|| format!("the tip-path plane at t = {t} s"))
-        });
+        // The tip-path plane of the part with every departure.
+        let all = |i: &Increments| -> [f64; 2] {
+            i.parts
+                .iter()
+                .zip(&i.tip_path_plane)
+                .find(|((name, _), _)| *name == "all")
+                .map_or([f64::NAN; 2], |(_, t)| t.map(f64::to_degrees))
+        };
         let tip_path_plane = TipPathPlaneRow {
-            blade_element_as_flown: tilt(&step.outputs),
-            blade_element: tpp_be?,
-            map: tpp_map?,
+            blade_element_as_flown: [step.outputs.tpp[1], step.outputs.tpp[2]].map(f64::to_degrees),
+            blade_element: all(&be),
+            map: all(&mp),
         };
         let as_flown = step.outputs.accelerations();
         let x = |i: usize| step.state.x[i] - trim_state.x[i];
