@@ -341,6 +341,17 @@ fn main() -> Result<()> {
                      blade-element step over it: {b:.2}× (no rotor surrogate can pass this)"
                 );
             }
+            if r.airframe_us_mean.is_some() {
+                let what = match r.free_airframe_ceiling {
+                    Some(f) => format!(
+                        "{f:.2}× (a surrogate that costs nothing, on an airframe that costs nothing; estimate)"
+                    ),
+                    None => "not measurable in this run (the airframe timed above the surrogate step; run longer)".into(),
+                };
+                println!(
+                    "  ceiling with the airframe's cost taken out of both steps as well: {what}"
+                );
+            }
         }
     }
     Ok(())

@@ -263,6 +263,11 @@ fn issue6_every_command_flies_the_map() {
         .and_then(|t| t.split('×').next())
         .and_then(|t| t.trim().parse::<f64>().ok());
     assert!(bound.is_some_and(|b| b > 1.0), "{s}");
+    // ... and the ceiling with the airframe's cost out of both steps.
+    assert!(
+        s.contains("ceiling with the airframe's cost taken out of both steps as well"),
+        "{s}"
+    );
     let o = rotorlab(&["bench", "--seconds", "0.3", "--ceiling"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(

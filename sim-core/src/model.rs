@@ -187,6 +187,7 @@ impl Model {
             return Ok(());
         }
         let dt = self.params.dt();
+        // `Rotor::evaluations_per_step` counts what each branch evaluates.
         let (mut next, derivative) = if self.params.rotor_model.is_blade_element() {
             (rk4(&self.params, &self.state, u, self.mode, dt), None)
         } else {

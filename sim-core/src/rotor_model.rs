@@ -285,6 +285,16 @@ impl Rotor {
     pub fn is_blade_element(&self) -> bool {
         matches!(self, Rotor::BladeElement)
     }
+    /// Derivative evaluations in one `Model::step`: four for the
+    /// blade-element rotor (RK4: its blades flap at about 1/rev), one for a
+    /// surrogate (Adams–Bashforth 3, docs/ROTOR_MAP.md, *Integration*).
+    /// Each evaluation pays for the airframe once.
+    pub fn evaluations_per_step(&self) -> usize {
+        match self {
+            Rotor::BladeElement => 4,
+            Rotor::Surrogate { .. } => 1,
+        }
+    }
     /// Names of a surrogate's table axes (none for the blade-element rotor).
     pub fn table_axes(&self) -> &[&'static str] {
         match self {

@@ -94,6 +94,12 @@ pub struct BenchReport {
     /// body equations can make a step faster than that ratio.
     pub airframe_us_mean: Option<f64>,
     pub airframe_bound: Option<f64>,
+    /// With `--ceiling`: the ceiling again with the airframe's cost taken
+    /// out of both steps (the blade-element step pays it once per
+    /// evaluation, four times; the constant surrogate's once): what a
+    /// surrogate that cost nothing would reach even if the airframe cost
+    /// nothing too. An estimate from the same run's timings.
+    pub free_airframe_ceiling: Option<f64>,
 }
 
 /// A surrogate that answers the same loads whatever it is asked: the
@@ -292,6 +298,22 @@ pub fn run_fleet(
     Ok(report)
 }
 
+/// The blade-element step over the constant surrogate's, each less the
+/// airframe evaluations it makes (`evaluations`: blade-element, surrogate).
+/// `None` without the figures, or when the timings leave nothing to divide
+/// by (a noisy run can time the airframe above the whole surrogate step).
+fn free_airframe_ceiling(
+    blade_element: Option<&BenchFigures>,
+    ceiling: Option<&BenchFigures>,
+    airframe_us: Option<f64>,
+    (n_be, n_c): (usize, usize),
+) -> Option<f64> {
+    let (b, c, a) = (blade_element?, ceiling?, airframe_us?);
+    let rest_be = b.step_us_mean - n_be as f64 * a;
+    let rest_c = c.step_us_mean - n_c as f64 * a;
+    (rest_be > 0.0 && rest_c > 0.0).then(|| rest_be / rest_c)
+}
+
 pub fn run(a: &BenchArgs) -> Result<BenchReport> {
     check_seconds(a)?;
     let mut p = crate::commands::rotor::vehicle(&a.config, &a.rotor)?;
@@ -311,6 +333,10 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
         bail!("--ceiling needs a rotor map (--rotor map FILE)");
     }
     let mut airframe = a.ceiling.then(|| AirframeTimer::new(p.clone()));
+    let evaluations = (
+        sim_core::Rotor::BladeElement.evaluations_per_step(),
+        p.rotor_model.evaluations_per_step(),
+    );
     let dt = p.dt();
     let spr = p.steps_per_rev;
     let mut runners: Vec<Runner> = std::iter::once(Runner::new(p))
@@ -356,10 +382,51 @@ pub fn run(a: &BenchArgs) -> Result<BenchReport> {
             .as_ref()
             .zip(airframe.as_ref())
             .map(|(b, t)| b.step_us_mean / t.us_mean()),
+        free_airframe_ceiling: free_airframe_ceiling(
+            blade_element.as_ref(),
+            ceiling.as_ref(),
+            airframe.as_ref().map(AirframeTimer::us_mean),
+            evaluations,
+        ),
         figures,
         blade_element,
         ceiling,
     };
     write_json(a.json.as_ref(), &report)?;
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figures(mean_us: f64) -> BenchFigures {
+        BenchFigures {
+            rotor: "test".into(),
+            steps: 1,
+            steps_per_second: 1e6 / mean_us,
+            step_us_mean: mean_us,
+            step_us_p50: mean_us,
+            step_us_p99: mean_us,
+            realtime_factor: 1.0,
+            resets: 0,
+        }
+    }
+
+    #[test]
+    fn the_free_airframe_ceiling_takes_each_steps_evaluations_out() {
+        // 4 × (2 + 0.5) µs against 0.5 + 0.5 µs: the rests are 8 and 0.5.
+        let (b, c) = (figures(10.0), figures(1.0));
+        let f = free_airframe_ceiling(Some(&b), Some(&c), Some(0.5), (4, 1));
+        assert_eq!(f, Some(16.0));
+        // An airframe timed above the whole surrogate step gives nothing.
+        assert_eq!(
+            free_airframe_ceiling(Some(&b), Some(&c), Some(1.2), (4, 1)),
+            None
+        );
+        assert_eq!(
+            free_airframe_ceiling(None, Some(&c), Some(0.5), (4, 1)),
+            None
+        );
+    }
 }
