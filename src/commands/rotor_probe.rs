@@ -52,30 +52,40 @@ pub struct ProbeArgs {
 /// which the solved rotor is a long way from any node.
 const MAX_RATE_DEG_S: f64 = 60.0;
 
+/// One quantity: the map's value beside the solved rotor's.
 #[derive(Debug, Clone, Serialize)]
-pub struct ProbeValue {
+pub struct Compared {
     pub name: String,
     pub map: f64,
     pub blade_element: f64,
-    /// |map − blade-element| over the largest |value| of its family (the
-    /// same sensitivity over all 13 quantities, or the quantities
-    /// themselves), %.
+    /// |map − blade-element| over `scale` (see [`Compared::new`]), %.
     pub error_pct: f64,
+}
+
+impl Compared {
+    /// `scale`: the value's own size in the whole answer; in the node
+    /// comparison, the largest |value| of its family (the same sensitivity
+    /// over all 13 quantities, or the quantities themselves).
+    fn new(name: &str, map: f64, blade_element: f64, scale: f64) -> Compared {
+        Compared {
+            name: name.to_owned(),
+            map,
+            blade_element,
+            error_pct: 100.0 * (map - blade_element).abs() / scale.max(1e-12),
+        }
+    }
+}
+
+/// One tabulated value at the query, with its cell's corners.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProbeValue {
+    #[serde(flatten)]
+    pub value: Compared,
     /// Which axis the corners differ most along (μ, μz, θ0, B1s).
     pub steepest_axis: &'static str,
     /// The 16 corner values, corner c at node + (c >> d & 1) along axis d
     /// (μ, μz, θ0, B1s).
     pub corners: Vec<f64>,
-}
-
-/// One averaged quantity of the whole answer at the query.
-#[derive(Debug, Clone, Serialize)]
-pub struct WholeValue {
-    pub name: String,
-    pub map: f64,
-    pub blade_element: f64,
-    /// |map − blade-element| over |blade-element|, %.
-    pub error_pct: f64,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -98,7 +108,7 @@ pub struct ProbeReport {
     /// wind axes) against the rotor solved at the query's lateral cyclic
     /// and rates: what the flight reads, where `values` judges only the
     /// interpolation.
-    pub whole: Vec<WholeValue>,
+    pub whole: Vec<Compared>,
     /// Where in its cell the trim lies: per axis the low node's index and
     /// the fraction of the way to the next (0 on a node line).
     pub cell: [(usize, f64); 4],
@@ -159,12 +169,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
     let answer = map.answer_values(&q);
     let names = names();
     let whole = (0..NQ)
-        .map(|k| WholeValue {
-            name: names[k].clone(),
-            map: answer[k],
-            blade_element: solved[k],
-            error_pct: 100.0 * (answer[k] - solved[k]).abs() / solved[k].abs().max(1e-12),
-        })
+        .map(|k| Compared::new(&names[k], answer[k], solved[k], solved[k].abs()))
         .collect();
     // Families: the averaged quantities, the N/rev block, each sensitivity.
     let family = |k: usize| {
@@ -185,7 +190,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
         .collect();
     let values = (0..K)
         .map(|k| {
-            let scale = family(k).map(|j| reference[j].abs()).fold(1e-12, f64::max);
+            let scale = family(k).map(|j| reference[j].abs()).fold(0.0, f64::max);
             let at: Vec<f64> = corners.iter().map(|c| c[k]).collect();
             // Mean |difference| across the cell along each axis.
             let spread = |d: usize| {
@@ -198,10 +203,7 @@ pub fn run(a: &ProbeArgs) -> Result<ProbeReport> {
                 .max_by(|&i, &j| spread(i).total_cmp(&spread(j)))
                 .unwrap_or(0);
             ProbeValue {
-                name: names[k].clone(),
-                map: interp[k],
-                blade_element: reference[k],
-                error_pct: 100.0 * (interp[k] - reference[k]).abs() / scale,
+                value: Compared::new(&names[k], interp[k], reference[k], scale),
                 steepest_axis: AXES[steepest],
                 corners: at,
             }
@@ -267,13 +269,17 @@ impl ProbeReport {
             "error %",
             "cell corners"
         );
-        for v in self.values.iter().filter(|v| v.error_pct > threshold_pct) {
+        for v in self
+            .values
+            .iter()
+            .filter(|v| v.value.error_pct > threshold_pct)
+        {
             s += &format!(
                 "{:<34} {:>12.4e} {:>13.4e} {:>7.1}  {:>11.4e} .. {:>11.4e} {}\n",
-                v.name,
-                v.map,
-                v.blade_element,
-                v.error_pct,
+                v.value.name,
+                v.value.map,
+                v.value.blade_element,
+                v.value.error_pct,
                 v.corner_range().0,
                 v.corner_range().1,
                 v.steepest_axis
@@ -309,10 +315,10 @@ impl ProbeReport {
     /// The 16 corners of `name`'s cell, one line each, with where each
     /// corner lies; `None` for a name the map does not tabulate.
     pub fn corners(&self, name: &str) -> Option<String> {
-        let v = self.values.iter().find(|v| v.name == name)?;
+        let v = self.values.iter().find(|v| v.value.name == name)?;
         let mut s = format!(
             "{name} at the cell's corners (map {:.4e}, blade-element {:.4e}); axes unsheared, θ0 and B1s in degrees:\n",
-            v.map, v.blade_element
+            v.value.map, v.value.blade_element
         );
         for (c, value) in v.corners.iter().enumerate() {
             let at: Vec<String> = (0..4)
