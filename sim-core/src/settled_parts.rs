@@ -109,10 +109,19 @@ pub fn settled(
     revs: usize,
     part: &'static str,
 ) -> Result<Accelerations, SettleError> {
-    let mut m = model.clone();
-    m.set_body_mode(BodyMode::Held);
-    revolution_mean(&mut m, u, revs, Outputs::accelerations)
+    held_revolution_mean(model.clone(), u, revs, Outputs::accelerations)
         .map_err(|_| SettleError::Diverged(part))
+}
+
+/// `m` with its body held, then [`revolution_mean`].
+fn held_revolution_mean<const N: usize>(
+    mut m: Model,
+    u: &Stick,
+    revs: usize,
+    of: impl Fn(&Outputs) -> [f64; N],
+) -> Result<[f64; N], StepError> {
+    m.set_body_mode(BodyMode::Held);
+    revolution_mean(&mut m, u, revs, of)
 }
 
 /// What `of` reads from the outputs of `m`, stick `u` held, in whatever
@@ -153,8 +162,7 @@ pub fn held_mean<const N: usize>(
     let mut m = trimmed.clone();
     m.set_state(s);
     m.settle_rotor();
-    m.set_body_mode(BodyMode::Held);
-    revolution_mean(&mut m, u, revs, of)
+    held_revolution_mean(m, u, revs, of)
 }
 
 /// The settled answers at a flown state, part by part.
